@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB GAITKIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+if(GAITKIT_BENCH_SOURCES)
+  add_executable(gaitkit-bench ${GAITKIT_BENCH_SOURCES})
+  target_link_libraries(gaitkit-bench PRIVATE gaitkit benchmark::benchmark benchmark::benchmark_main)
+endif()

@@ -1,0 +1,31 @@
+#pragma once
+// Streaming CSV writer: numbers are written with std::to_chars (shortest representation
+// that round-trips a double exactly), rows are buffered and flushed in large blocks.
+#include <charconv>
+#include <string>
+#include <string_view>
+
+#include "gaitkit/io/output.h"
+
+namespace gaitkit::io {
+
+class CsvWriter {
+ public:
+  /// Writes the header row immediately (column names carry units: `t_s,com_x_m,...`).
+  CsvWriter(OutputFile& out, std::string_view header);
+  ~CsvWriter() = default;
+
+  CsvWriter& num(double v);     ///< round-trip shortest form; NaN/inf written as "nan"/"inf"
+  CsvWriter& text(std::string_view s);
+  CsvWriter& integer(long long v);
+  void end_row();
+  void flush();  ///< also called by end_row when the buffer is large
+
+ private:
+  void sep();
+  OutputFile& out_;
+  std::string buf_;
+  bool row_started_ = false;
+};
+
+}  // namespace gaitkit::io

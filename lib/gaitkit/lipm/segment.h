@@ -1,0 +1,46 @@
+#pragma once
+// The closed-form COG of one segment, one axis (paper Sec. IV-A).
+//
+// On segment j the ZMP p(tau) is a polynomial and omega = omega_j is constant, so
+// x'' = omega^2 (x - p) has the exact solution (13)
+//     x(tau) = V cosh(omega tau) + W sinh(omega tau) + q(tau),
+// q = p + p''/omega^2 + p''''/omega^4 the polynomial particular solution. We store the
+// homogeneous part in the equivalent, well-conditioned exponential basis
+//     x(tau) = q(tau) + alpha e^{omega (tau - T)} + beta e^{-omega tau},
+// whose two functions are bounded by 1 on [0, T] (no cancellation between large cosh
+// and sinh terms on long segments). V = alpha e^{-omega T} + beta,
+// W = alpha e^{-omega T} - beta.
+#include "gaitkit/lipm/polynomial.h"
+
+namespace gaitkit::lipm {
+
+/// COG position, velocity, acceleration and the ZMP at one instant, one axis.
+struct AxisState {
+  double x = 0, v = 0, a = 0, p = 0;
+};
+
+class AxisSegment {
+ public:
+  AxisSegment() = default;
+  /// Exponential-basis coefficients given directly (used by boundary-value solvers).
+  AxisSegment(const Poly& zmp, double omega, double duration, double alpha, double beta);
+  /// The segment that starts from COG state (x0, v0): (13) with V, W of (13).
+  static AxisSegment from_initial_state(const Poly& zmp, double omega, double duration, double x0,
+                                        double v0);
+
+  AxisState at(double tau) const;  ///< exact closed form at local time tau
+  double omega() const { return omega_; }
+  double duration() const { return duration_; }
+  const Poly& zmp() const { return zmp_; }
+  const Poly& particular() const { return q_; }
+  double alpha() const { return alpha_; }
+  double beta() const { return beta_; }
+  double V() const;  ///< cosh coefficient of (13)
+  double W() const;  ///< sinh coefficient of (13)
+
+ private:
+  Poly zmp_, q_;
+  double omega_ = 1, duration_ = 0, alpha_ = 0, beta_ = 0, decay_ = 1;  // decay_ = e^{-omega T}
+};
+
+}  // namespace gaitkit::lipm

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per tests/test_*.cpp, tests discovered by gtest.
+file(GLOB GAITKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+set(GAITKIT_TEST_ENV
+  "GAITKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "GAITKIT_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
+  "GAITKIT_BIN_DIR=${PROJECT_BINARY_DIR}/tools")
+foreach(src IN LISTS GAITKIT_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE gaitkit GTest::gtest GTest::gtest_main)
+  add_dependencies(${name} ${GAITKIT_TOOL_TARGETS})
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${GAITKIT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# The installed package works for a consumer: install into the build tree, then
+# configure and build a tiny project against it.
+add_test(NAME install_tree
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${PROJECT_BINARY_DIR}/install-test)
+add_test(NAME consumer_configure
+  COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B ${PROJECT_BINARY_DIR}/consumer-build
+          -DCMAKE_PREFIX_PATH=${PROJECT_BINARY_DIR}/install-test -DCMAKE_BUILD_TYPE=Release)
+add_test(NAME consumer_build COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}/consumer-build)
+add_test(NAME consumer_run COMMAND ${PROJECT_BINARY_DIR}/consumer-build/consumer)
+set_tests_properties(consumer_configure PROPERTIES DEPENDS install_tree FIXTURES_SETUP consumer_cfg FIXTURES_REQUIRED consumer_inst)
+set_tests_properties(install_tree PROPERTIES FIXTURES_SETUP consumer_inst)
+set_tests_properties(consumer_build PROPERTIES FIXTURES_SETUP consumer_bin FIXTURES_REQUIRED consumer_cfg)
+set_tests_properties(consumer_run PROPERTIES FIXTURES_REQUIRED consumer_bin)

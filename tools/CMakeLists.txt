@@ -1,0 +1,11 @@
+# One executable per tools/gait-*.cpp: thin mains over the library.
+file(GLOB GAITKIT_TOOLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gait-*.cpp)
+foreach(src IN LISTS GAITKIT_TOOLS)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE gaitkit CLI11::CLI11)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  list(APPEND GAITKIT_TOOL_TARGETS ${name})
+endforeach()
+set(GAITKIT_TOOL_TARGETS ${GAITKIT_TOOL_TARGETS} PARENT_SCOPE)
