@@ -1,0 +1,117 @@
+// gait-plan as users run it: outputs, pipes, and one test per class of bad input
+// (message, exit code 2, no output file left behind).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gaitkit/plan/plan_io.h"
+#include "support/plans.h"
+#include "support/test_support.h"
+
+using namespace gaitkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string gait_plan() { return test::tool("gait-plan").string(); }
+
+struct BadCase {
+  const char* name;
+  std::string text;
+  std::string expected_message;
+};
+
+std::string with(io::Json j, const std::string& pointer, const io::Json& value) {
+  j[io::Json::json_pointer(pointer)] = value;
+  return j.dump(1);
+}
+
+}  // namespace
+
+TEST(GaitPlanCli, WritesCsvWithExactHeaderAndPlanJson) {
+  test::TempDir tmp;
+  test::write_file(tmp / "walk.json", test::walk_json(5, "rest").dump());
+  const auto r = test::run(gait_plan() + " " + (tmp / "walk.json").string() + " --dt 0.01 -o " +
+                           (tmp / "traj.csv").string() + " --json " + (tmp / "plan.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = test::read_file(tmp / "traj.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), plan::kTrajectoryHeader);
+  const auto doc = io::load_document((tmp / "plan.json").string(), "plan");
+  EXPECT_EQ(doc.root["schema"], "gaitkit.plan/1");
+  EXPECT_EQ(doc.root["segments"].size(), 7u);
+}
+
+TEST(GaitPlanCli, ReadsStdinAndWritesStdout) {
+  const auto r = test::run(gait_plan() + " - --dt 0.1", test::walk_json(4, "rest").dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind(plan::kTrajectoryHeader, 0), 0u);
+  EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 40);
+}
+
+TEST(GaitPlanCli, ClosedStdoutIsNotACrash) {
+  const auto r = test::run("set -o pipefail; " + gait_plan() + " - --dt 0.0001 | head -n 2", test::walk_json(6, "rest").dump());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(GaitPlanCli, HelpShowsAnExample) {
+  const auto r = test::run(gait_plan() + " --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("Example:"), std::string::npos);
+}
+
+TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
+  const io::Json good = test::walk_json(5, "rest");
+  const std::vector<BadCase> cases = {
+      {"malformed JSON", "{\"schema\": \"gaitkit.footsteps/1\",", "plan.json: malformed JSON: "},
+      {"schema violation: type", with(good, "/steps/3/yaw", "north"), "plan.json: /steps/3/yaw: expected number"},
+      {"schema violation: enum", with(good, "/start/phase", "flying"),
+       "plan.json: /start/phase: expected one of \"single\", \"double\", \"rest\", got \"flying\""},
+      {"schema violation: missing field", [&] { io::Json j = good; j.erase("timing"); return j.dump(); }(),
+       "plan.json: /: missing required field \"timing\""},
+      {"non-finite number", [&] {
+         std::string t = good.dump();
+         const std::string key = "\"com_height\":0.8";
+         t.replace(t.find(key), key.size(), "\"com_height\":1e999");
+         return t;
+       }(),
+       "plan.json: /com_height: number is not finite"},
+      {"NaN literal", [&] {
+         std::string t = good.dump();
+         const std::string key = "\"com_height\":0.8";
+         t.replace(t.find(key), key.size(), "\"com_height\":NaN");
+         return t;
+       }(),
+       "plan.json: malformed JSON: "},
+      {"negative duration", with(good, "/timing/single_support", -0.7),
+       "plan.json: /timing/single_support: expected a number > 0, got -0.7"},
+      {"negative per-step duration", with(good, "/steps/2/double_support", -0.1),
+       "plan.json: /steps/2/double_support: expected a number > 0, got -0.1"},
+      {"too few steps", [&] { io::Json j = good; j["steps"].erase(2); j["steps"].erase(2); j["steps"].erase(2); return j.dump(); }(),
+       "plan.json: /steps: a \"rest\" plan needs at least 3 steps, got 2"},
+      {"rest plan without rest timing", [&] { io::Json j = good; j["timing"].erase("rest_end"); return j.dump(); }(),
+       "plan.json: /timing: missing required field \"rest_end\" (needed by a \"rest\" plan)"},
+      {"com_z of the wrong length", [&] { io::Json j = good; j.erase("com_height"); j["com_z"] = {0.8, 0.8, 0.8}; return j.dump(); }(),
+       "plan.json: /com_z: expected 8 heights (one per segment boundary), got 3"},
+  };
+  for (const auto& c : cases) {
+    test::TempDir tmp;
+    test::write_file(tmp / "plan.json", c.text);
+    const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " plan.json -o out.csv --json out.json");
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(c.expected_message, 0), 0u) << c.name << ": got '" << r.err << "'";
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": not one line: " << r.err;
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(tmp.path())) files += e.path().filename() != "plan.json";
+    EXPECT_EQ(files, 0u) << c.name << ": output left behind";
+  }
+}
+
+TEST(GaitPlanCli, UsageErrorsExit2) {
+  EXPECT_EQ(test::run(gait_plan()).exit_code, 2);
+  EXPECT_EQ(test::run(gait_plan() + " x.json --method magic").exit_code, 2);
+  EXPECT_EQ(test::run(gait_plan() + " x.json --dt -1").exit_code, 2);
+  const auto r = test::run(gait_plan() + " /nonexistent/plan.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "/nonexistent/plan.json: cannot open file\n");
+}
