@@ -1,0 +1,25 @@
+#include "gaitkit/lipm/chain.h"
+
+#include "gaitkit/lipm/transition.h"
+
+namespace gaitkit::lipm {
+
+// (14): X_{j+1} = A_j X_j + B1_j p_j + B2_j p_{j+1}. Walking backwards with
+// S = A_m ... A_{j+1} (the product of the later transitions), segment j contributes
+// S B2_j to boundary j+1 and S B1_j to boundary j; then S <- S A_j.
+Chain chain(const std::vector<SegmentTiming>& segments) {
+  const int m = int(segments.size());
+  Chain c;
+  c.B_hat = Eigen::MatrixXd::Zero(2, 2 * (m + 1));
+  Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
+  for (int j = m - 1; j >= 0; --j) {
+    const Transition t = transition(segments[j].omega, segments[j].duration);  // ERRATA E5
+    c.B_hat.block<2, 2>(0, 2 * (j + 1)) += S * t.B2;
+    c.B_hat.block<2, 2>(0, 2 * j) += S * t.B1;
+    S = S * t.A;
+  }
+  c.A_hat = S;
+  return c;
+}
+
+}  // namespace gaitkit::lipm

@@ -1,0 +1,63 @@
+#pragma once
+// Reactive foot placement (Sec. IV-D..F) on a footstep document whose start phase is
+// single or double: the steps after the fixed ones (ERRATA E6) are moved, per axis, so
+// that the COG reaches the terminal condition, minimising (20).
+//
+// With the boundaries of layout() and (14): X(T_{m+1}) = Ahat X(T_1) + Bhat P, where each
+// ZMP bound is either fixed (the stance foot(s), start.zmp) or owned by a free foot k:
+// p = x_f(k) + (R_k x_ini|end)_axis, pdot = 0 (15)-(17), i.e. P = K x_f + P_offset (18).
+// The terminal condition is folded into the constraint (ERRATA E7):
+//   M = Bhat_free K - E,  N = Xc - Ahat X(T_1) - Bhat_fixed P_fixed - Bhat_free P_offset,
+// E picking the last free foot, Xc = [0, 0] (COG over the last foot: the paper) or
+// [(R x_end)_axis, 0] (over the last ZMP point). Both rows are then scaled by
+// L = [[e^{-S}, e^{-S}/w], [1, -1/w]] (S = sum omega_j T_j, w the last omega): unstable /
+// stable split with the same solution and cond ~ 1 (ERRATA E9).
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "gaitkit/plan/footsteps.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/react/qp.h"
+
+namespace gaitkit::react {
+
+enum class Terminal { Foot, Zmp };
+const char* to_string(Terminal t);
+
+struct PlacementOptions {
+  Terminal terminal = Terminal::Foot;
+  std::vector<double> weights;        ///< diagonal of Q, one per free step (empty: qp.weights or 1)
+  std::array<bool, 2> axes{true, true};  ///< which of x, y are re-planned (z never changes)
+  std::optional<double> max_deviation;   ///< |x_f - x_ref| <= d on every free step and axis
+  bool use_document_bounds = true;       ///< per-step "bounds" of the document
+};
+
+struct AxisPlacement {
+  QpProblem problem;  ///< scaled (ERRATA E9) problem that was solved
+  Eigen::Matrix2d scaling = Eigen::Matrix2d::Identity();  ///< L of ERRATA E9 (problem.M = L M)
+  QpSolution solution;
+  Eigen::Vector2d terminal_residual = Eigen::Vector2d::Zero();  ///< X(T_{m+1}) - target, via (14)
+  bool bounded = false;
+};
+
+struct Placement {
+  std::vector<int> free_steps;                   ///< indices into footsteps.steps
+  std::array<std::optional<AxisPlacement>, 2> axis;
+  Terminal terminal = Terminal::Foot;
+  plan::Footsteps result;  ///< the document with the free steps moved
+};
+
+/// The indices of the free steps of a single/double document (ERRATA E6).
+std::vector<int> free_steps(const plan::Footsteps& f);
+
+/// Builds and solves the QP per axis. InputError for a rest document, wrong weight
+/// count or non-positive weights; NumericalError for fewer than two free steps, a
+/// singular system or infeasible bounds.
+Placement place_footsteps(const plan::Footsteps& f, const PlacementOptions& opt);
+
+/// The "reaction" block: free indices, reference and new positions, deltas, Lagrange
+/// multipliers, active bounds, terminal residual.
+io::Json placement_to_json(const Placement& p, const plan::Footsteps& reference);
+
+}  // namespace gaitkit::react

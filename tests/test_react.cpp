@@ -1,0 +1,351 @@
+// Reactive foot placement: chain (14), QP (19)-(21) with ERRATA E6-E9, bounded QP.
+#include <gtest/gtest.h>
+#include <quadmath.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "gaitkit/io/error.h"
+#include "gaitkit/lipm/chain.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/react/placement.h"
+#include "gaitkit/react/qp.h"
+#include "support/plans.h"
+
+using namespace gaitkit;
+
+namespace {
+
+io::Json single_walk(int n, double vx = 0.35, double vy = 0.05) {
+  io::Json j = test::walk_json(n, "single");
+  j["start"]["com"] = {{"x", {0.0, vx}}, {"y", {0.02, vy}}};
+  return j;
+}
+
+std::vector<lipm::SegmentTiming> timings(const std::vector<plan::SegmentSpec>& segs) {
+  std::vector<lipm::SegmentTiming> t;
+  for (const auto& s : segs) t.push_back({s.omega, s.duration});
+  return t;
+}
+
+// Dense KKT solve of the same (unscaled) equality QP, independent of (21).
+Eigen::VectorXd dense_kkt(const react::QpProblem& p) {
+  const int n = int(p.x_ref.size()), k = int(p.N.size());
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + k, n + k);
+  K.topLeftCorner(n, n) = p.q.asDiagonal();
+  K.topRightCorner(n, k) = p.M.transpose();
+  K.bottomLeftCorner(k, n) = p.M;
+  Eigen::VectorXd rhs(n + k);
+  rhs << p.q.cwiseProduct(p.x_ref), p.N;
+  return Eigen::FullPivLU<Eigen::MatrixXd>(K).solve(rhs).head(n);
+}
+
+}  // namespace
+
+TEST(Chain, MatchesPropagationOfTheClosedForm) {
+  const auto f = test::footsteps(test::random_plan_json(5, "single", true));
+  const auto segs = plan::layout(f);
+  const auto ch = lipm::chain(timings(segs));
+  const auto x0 = plan::initial_com(f, segs);
+  const auto p = plan::propagate(segs, 0, x0, f.gravity, f.phase);
+  for (int a = 0; a < 2; ++a) {
+    Eigen::VectorXd P = Eigen::VectorXd::Zero(2 * (segs.size() + 1));
+    for (std::size_t b = 0; b < segs.size(); ++b) P(2 * b) = segs[b].zmp_start(a);
+    P(2 * segs.size()) = segs.back().zmp_end(a);
+    const Eigen::Vector2d XT = ch.A_hat * x0[a] + ch.B_hat * P;
+    const auto term = p.terminal().axis[a];
+    EXPECT_NEAR(XT(0), term.x, 1e-9 * std::max(1.0, std::abs(term.x)));
+    EXPECT_NEAR(XT(1), term.v, 1e-9 * std::max(1.0, std::abs(term.v)));
+  }
+}
+
+class PlacementCase : public ::testing::TestWithParam<std::tuple<const char*, react::Terminal>> {};
+
+TEST_P(PlacementCase, KktDenseSolveAndForwardSimulation) {
+  // Windows of 3.1 s (single: SS + 3 steps) and 2.5 s (double). The terminal state is
+  // e^{sum omega T} (~5e4 here) times more sensitive to the first free foot than to the
+  // last, so a forward simulation checks 1e-9 m only where double precision allows it.
+  const auto [phase, terminal] = GetParam();
+  io::Json j = single_walk(std::string(phase) == "single" ? 4 : 5);
+  j["start"]["phase"] = phase;
+  j["zmp_offset"] = {{"ini", {0.01, 0.005, 0.0}}, {"end", {0.03, -0.004, 0.0}}};
+  const auto f = test::footsteps(j);
+  react::PlacementOptions opt;
+  opt.terminal = terminal;
+  opt.weights = std::string(phase) == "single" ? std::vector<double>{1, 2, 5} : std::vector<double>{1, 3, 2};
+  const auto pl = react::place_footsteps(f, opt);
+  for (int a = 0; a < 2; ++a) {
+    ASSERT_TRUE(pl.axis[a]);
+    const auto& ap = *pl.axis[a];
+    EXPECT_LE(react::kkt_violation(ap.problem, ap.solution), 1e-9);
+    const Eigen::VectorXd xd = dense_kkt(ap.problem);
+    EXPECT_LE((xd - ap.solution.x).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LE(ap.terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+  }
+  // Forward simulation of the new plan (closed form, independent of the chain).
+  const auto p = plan::plan_analytic(pl.result);
+  const auto& last = pl.result.steps.back();
+  const Eigen::Vector3d target =
+      last.position + (terminal == react::Terminal::Zmp ? Eigen::Vector3d(plan::yaw_rotation(last.yaw) * f.zmp_end) : Eigen::Vector3d::Zero());
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_NEAR(p.terminal().axis[a].x, target(a), 1e-9);
+    EXPECT_NEAR(p.terminal().axis[a].v, 0.0, 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, PlacementCase,
+                         ::testing::Combine(::testing::Values("single", "double"),
+                                            ::testing::Values(react::Terminal::Foot, react::Terminal::Zmp)));
+
+// ERRATA E7: the terminal condition must be folded into the constraint; freezing
+// x(T_{m+1}) at the reference last foot misses it by about a centimetre.
+TEST(PlacementE7, FrozenTerminalMissesTheCondition) {
+  const auto f = test::footsteps(single_walk(5));
+  const auto segs = plan::layout(f);
+  const auto ch = lipm::chain(timings(segs));
+  const auto x0 = plan::initial_com(f, segs);
+  const auto free = react::free_steps(f);
+  const int n = int(free.size());
+  // printed form: M = Bhat K, N with x(T) = reference last foot (a constant)
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(2 * (segs.size() + 1), n);
+  Eigen::VectorXd P0 = Eigen::VectorXd::Zero(2 * (segs.size() + 1));
+  for (std::size_t b = 0; b <= segs.size(); ++b) {
+    const int owner = b < segs.size() ? segs[b].step : segs.back().step;  // SS/DS owner (no offsets here)
+    const double value = b < segs.size() ? segs[b].zmp_start(0) : segs.back().zmp_end(0);
+    if (owner >= 1 && b >= 2) K(2 * b, owner - 1) = 1.0; else P0(2 * b) = value;
+  }
+  react::QpProblem pr;
+  pr.M = ch.B_hat * K;
+  pr.N = Eigen::Vector2d(f.steps.back().position.x(), 0) - ch.A_hat * x0[0] - ch.B_hat * P0;
+  pr.q = Eigen::VectorXd::Ones(n);
+  pr.x_ref.resize(n);
+  for (int i = 0; i < n; ++i) pr.x_ref(i) = f.steps[free[i]].position.x();
+  const auto frozen = react::solve_equality_qp(pr);
+  const double miss = std::abs(frozen.x(n - 1) - f.steps.back().position.x());
+  EXPECT_GT(miss, 1e-3) << "the COG ends over the reference foot, not the moved one";
+  react::PlacementOptions opt;
+  opt.axes = {true, false};
+  const auto good = react::place_footsteps(f, opt);
+  EXPECT_LE(good.axis[0]->terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(PlacementE7, FewerThanTwoFreeStepsIsAnError) {
+  const auto f = test::footsteps(single_walk(2));  // one free step
+  EXPECT_THROW(react::place_footsteps(f, {}), NumericalError);
+  try {
+    react::place_footsteps(f, {});
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("at least two free steps"), std::string::npos);
+  }
+}
+
+// ERRATA E8: (21) needs Q^-1; the printed Q M^T violates M x = N unless Q = I.
+TEST(PlacementE8, PrintedQInsteadOfQInverseViolatesTheConstraint) {
+  const auto f = test::footsteps(single_walk(5));
+  react::PlacementOptions opt;
+  opt.weights = {1, 2, 5, 10};
+  const auto pl = react::place_footsteps(f, opt);
+  const auto& pr = pl.axis[0]->problem;
+  const Eigen::VectorXd qinv = pr.q.cwiseInverse();
+  const Eigen::Matrix2d S = pr.M * qinv.asDiagonal() * pr.M.transpose();
+  const Eigen::VectorXd printed = pr.x_ref - pr.q.asDiagonal() * pr.M.transpose() * S.inverse() * (pr.M * pr.x_ref - pr.N);
+  const Eigen::Vector2d viol_printed = (pl.axis[0]->scaling.inverse() * (pr.M * printed - pr.N));
+  EXPECT_GT(viol_printed.cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LE(pl.axis[0]->terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+namespace {
+
+using quad = __float128;
+
+// An independent quad-precision (~33 digits) evaluation of (14), (19) and (21) for the
+// x axis, from the same inputs: omega, durations, ZMP points, start state, weights.
+std::vector<double> quad_reference(const plan::Footsteps& f, const std::vector<double>& w) {
+  const auto segs = plan::layout(f);
+  const int m = int(segs.size());
+  const auto free = react::free_steps(f);
+  const int n = int(free.size());
+  // 2x(2(m+1)) Bhat and Ahat by the same recursion, in quad
+  std::vector<quad> B(2 * 2 * (m + 1), 0);
+  auto Bq = [&](int r, int c) -> quad& { return B[r * 2 * (m + 1) + c]; };
+  quad S[2][2] = {{1, 0}, {0, 1}};
+  for (int j = m - 1; j >= 0; --j) {
+    const quad wq = segs[j].omega, T = segs[j].duration, wT = wq * T, wT2 = wT * wT, wT3 = wT2 * wT;
+    const quad c = coshq(wT), s = sinhq(wT);
+    const quad A[2][2] = {{c, s / wq}, {wq * s, c}};
+    const quad B1[2][2] = {{((6 - wT2) * c + 6) / wT2 - 12 * s / wT3, 2 * (2 * c + 1) / (wq * wT) - (6 + wT2) * s / (wq * wT2)},
+                           {wq * (6 - wT2) * s / wT2 - 12 * wq * (c - 1) / wT3, 4 * s / wT - ((6 + wT2) * c - 6) / wT2}};
+    const quad B2[2][2] = {{(wT2 - 6 * c - 6) / wT2 + 12 * s / wT3, (2 * c + 4) / (wq * wT) - 6 * s / (wq * wT2)},
+                           {-6 * wq * s / wT2 + 12 * wq * (c - 1) / wT3, 1 + 2 * s / wT - 6 * (c - 1) / wT2}};
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 2; ++k) {
+        Bq(r, 2 * (j + 1) + k) += S[r][0] * B2[0][k] + S[r][1] * B2[1][k];
+        Bq(r, 2 * j + k) += S[r][0] * B1[0][k] + S[r][1] * B1[1][k];
+      }
+    quad S2[2][2];
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 2; ++k) S2[r][k] = S[r][0] * A[0][k] + S[r][1] * A[1][k];
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 2; ++k) S[r][k] = S2[r][k];
+  }
+  const auto X1 = plan::initial_com(f, segs);
+  // boundary b of a single start: 0,1 fixed (foot 0); 2i+2, 2i+3 owned by free foot i
+  std::vector<std::vector<quad>> Mq(2, std::vector<quad>(n, 0));
+  quad Nq[2] = {0, 0};
+  for (int r = 0; r < 2; ++r) Nq[r] = -(S[r][0] * quad(X1[0](0)) + S[r][1] * quad(X1[0](1)));
+  for (int b = 0; b <= m; ++b) {
+    const double value = b < m ? segs[b].zmp_start(0) : segs.back().zmp_end(0);
+    const int owner = b < 2 ? -1 : (b - 2) / 2;
+    for (int r = 0; r < 2; ++r) {
+      if (owner >= 0) {
+        Mq[r][owner] += Bq(r, 2 * b);
+        Nq[r] -= Bq(r, 2 * b) * (quad(value) - quad(f.steps[free[owner]].position.x()));
+      } else {
+        Nq[r] -= Bq(r, 2 * b) * quad(value);
+      }
+    }
+  }
+  Mq[0][n - 1] -= 1;  // E7
+  // (21) with Q^-1: S = M Q^-1 M^T (2x2), lambda = S^-1 (M x_ref - N)
+  quad Sm[2][2] = {{0, 0}, {0, 0}}, rhs[2] = {0, 0};
+  for (int r = 0; r < 2; ++r) {
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < n; ++i) Sm[r][k] += Mq[r][i] * Mq[k][i] / quad(w[i]);
+    for (int i = 0; i < n; ++i) rhs[r] += Mq[r][i] * quad(f.steps[free[i]].position.x());
+    rhs[r] -= Nq[r];
+  }
+  const quad det = Sm[0][0] * Sm[1][1] - Sm[0][1] * Sm[1][0];
+  const quad l0 = (Sm[1][1] * rhs[0] - Sm[0][1] * rhs[1]) / det, l1 = (Sm[0][0] * rhs[1] - Sm[1][0] * rhs[0]) / det;
+  std::vector<double> x(n);
+  for (int i = 0; i < n; ++i)
+    x[i] = double(quad(f.steps[free[i]].position.x()) - (Mq[0][i] * l0 + Mq[1][i] * l1) / quad(w[i]));
+  return x;
+}
+
+}  // namespace
+
+// ERRATA E9: in double precision (21) must be evaluated in a well-conditioned way; the
+// answer agrees with a quad-precision reference to <= 1e-9 m on 3-4 s windows.
+TEST(PlacementE9, AgreesWithQuadPrecisionReference) {
+  for (int n : {5, 6}) {  // windows of 0.7 + 4 * 0.8 = 3.9 s and 4.7 s
+    const auto f = test::footsteps(single_walk(n, 0.4, 0.0));
+    std::vector<double> w(n - 1);
+    for (int i = 0; i < n - 1; ++i) w[i] = 1.0 + i;
+    react::PlacementOptions opt;
+    opt.weights = w;
+    opt.axes = {true, false};
+    const auto pl = react::place_footsteps(f, opt);
+    const auto ref = quad_reference(f, w);
+    for (int i = 0; i < n - 1; ++i) EXPECT_NEAR(pl.axis[0]->solution.x(i), ref[i], 1e-9) << "n " << n << " i " << i;
+  }
+}
+
+TEST(BoundedQp, EqualsUnboundedWhenNoBoundIsActive) {
+  const auto f = test::footsteps(single_walk(5));
+  react::PlacementOptions opt;
+  const auto free_sol = react::place_footsteps(f, opt);
+  opt.max_deviation = 10.0;
+  const auto bounded = react::place_footsteps(f, opt);
+  for (int a = 0; a < 2; ++a) {
+    EXPECT_TRUE(bounded.axis[a]->bounded);
+    EXPECT_LE((bounded.axis[a]->solution.x - free_sol.axis[a]->solution.x).cwiseAbs().maxCoeff(), 1e-12);
+    for (auto act : bounded.axis[a]->solution.active) EXPECT_EQ(act, react::Active::None);
+  }
+}
+
+TEST(BoundedQp, ActiveBoundsSatisfyKktWithMultiplierSigns) {
+  for (int which : {1, 2, 3}) {  // bound one free step to half its free motion, per document
+    io::Json j = single_walk(5, 0.6, 0.0);
+    auto f = test::footsteps(j);
+    react::PlacementOptions opt;
+    opt.axes = {true, false};
+    const auto free_sol = react::place_footsteps(f, opt);
+    const double ref = f.steps[which].position.x();
+    const double delta = free_sol.axis[0]->solution.x(which - 1) - ref;
+    const double lo = delta > 0 ? ref - 1.0 : ref + 0.5 * delta, hi = delta > 0 ? ref + 0.5 * delta : ref + 1.0;
+    j["steps"][which]["bounds"] = {{"x", {lo, hi}}};
+    f = test::footsteps(j);
+    const auto b = react::place_footsteps(f, opt);
+    const auto& ap = *b.axis[0];
+    ASSERT_TRUE(ap.bounded);
+    EXPECT_NE(ap.solution.active[which - 1], react::Active::None) << "step " << which;
+    EXPECT_GT(ap.solution.mu(which - 1), 0.0);
+    for (std::size_t i = 0; i < ap.solution.active.size(); ++i) {
+      EXPECT_GE(ap.solution.mu(i), 0.0);
+      if (ap.solution.active[i] == react::Active::None) EXPECT_EQ(ap.solution.mu(i), 0.0);
+    }
+    EXPECT_LE(std::abs(ap.solution.x(which - 1) - (ref + 0.5 * delta)), 1e-12);
+    EXPECT_LE(react::kkt_violation(ap.problem, ap.solution), 1e-9);
+    EXPECT_LE(ap.terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+    // the bounded optimum costs more than the free one
+    auto cost = [&](const Eigen::VectorXd& x) { return (x - ap.problem.x_ref).squaredNorm(); };
+    EXPECT_GT(cost(ap.solution.x), cost(free_sol.axis[0]->solution.x));
+  }
+}
+
+TEST(BoundedQp, InfeasibleBoundsAreReported) {
+  const auto f = test::footsteps(single_walk(5, 1.5, 0.0));
+  react::PlacementOptions opt;
+  opt.axes = {true, false};
+  opt.max_deviation = 1e-4;
+  try {
+    react::place_footsteps(f, opt);
+    FAIL() << "expected infeasible bounds";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("infeasible bounds"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BoundedQp, RandomProblemsMatchBruteForceActiveSets) {
+  // Small random problems: the solution equals the best feasible KKT point over every
+  // active-set combination (enumeration, 3^n for n = 4).
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 4;
+    react::QpProblem p;
+    p.M = Eigen::MatrixXd(2, n);
+    for (int i = 0; i < 2 * n; ++i) p.M.data()[i] = u(rng);
+    p.N = Eigen::Vector2d(u(rng), u(rng));
+    p.x_ref = Eigen::VectorXd::Zero(n);
+    p.q = Eigen::VectorXd(n);
+    for (int i = 0; i < n; ++i) p.q(i) = 0.5 + std::abs(u(rng));
+    p.lo = Eigen::VectorXd::Constant(n, -0.6);
+    p.hi = Eigen::VectorXd::Constant(n, 0.6);
+    double best = INFINITY;
+    Eigen::VectorXd best_x;
+    for (int code = 0; code < 81; ++code) {
+      int c = code;
+      std::vector<int> st(n);
+      for (int i = 0; i < n; ++i) st[i] = c % 3, c /= 3;  // 0 free, 1 lower, 2 upper
+      std::vector<int> fr;
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < n; ++i) {
+        if (st[i] == 0) fr.push_back(i);
+        else x(i) = st[i] == 1 ? -0.6 : 0.6;
+      }
+      if (fr.size() < 2) {
+        if ((p.M * x - p.N).norm() > 1e-12) continue;
+      } else {
+        react::QpProblem sub;
+        sub.M = Eigen::MatrixXd(2, fr.size());
+        sub.q = Eigen::VectorXd(fr.size());
+        sub.x_ref = Eigen::VectorXd::Zero(fr.size());
+        for (std::size_t k = 0; k < fr.size(); ++k) sub.M.col(k) = p.M.col(fr[k]), sub.q(k) = p.q(fr[k]);
+        sub.N = p.N - p.M * x;
+        const auto s = react::solve_equality_qp(sub);
+        for (std::size_t k = 0; k < fr.size(); ++k) x(fr[k]) = s.x(k);
+      }
+      if ((x.array() < -0.6 - 1e-12).any() || (x.array() > 0.6 + 1e-12).any()) continue;
+      const double cost = x.dot(p.q.cwiseProduct(x));
+      if (cost < best) best = cost, best_x = x;
+    }
+    if (!std::isfinite(best)) {
+      EXPECT_THROW(react::solve_bounded_qp(p), NumericalError) << "trial " << trial;
+      continue;
+    }
+    const auto s = react::solve_bounded_qp(p);
+    EXPECT_LE((s.x - best_x).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    EXPECT_LE(react::kkt_violation(p, s), 1e-9) << "trial " << trial;
+  }
+}
