@@ -1,0 +1,50 @@
+#include "gaitkit/control/feedback.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <stdexcept>
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace gaitkit::control {
+
+// (9), ERRATA E1.
+FeedbackGains gains_for_poles(const Poles& p, double w) {
+  for (const auto& z : p)
+    if (!(z.real() < 0)) throw std::invalid_argument("feedback poles must have negative real parts");
+  const std::complex<double> s1 = p[0] + p[1] + p[2];
+  const std::complex<double> s2 = p[0] * p[1] + p[1] * p[2] + p[0] * p[2];
+  const std::complex<double> s3 = p[0] * p[1] * p[2];
+  const double tol = 1e-9 * (1 + std::abs(s1) + std::abs(s2) + std::abs(s3));
+  if (std::abs(s1.imag()) > tol || std::abs(s2.imag()) > tol || std::abs(s3.imag()) > tol)
+    throw std::invalid_argument("complex feedback poles must come as a conjugate pair");
+  const double w2 = w * w;
+  FeedbackGains k;
+  k.k1 = -s1.real() - s3.real() / w2;
+  k.k2 = s2.real() / w2 + 1;
+  k.k3 = s1.real();
+  return k;
+}
+
+FeedbackGains gains_for_poles(double a, double b, double c, double w) {
+  return gains_for_poles(Poles{a, b, c}, w);
+}
+
+Eigen::Matrix3d closed_loop_matrix(const FeedbackGains& k, double w) {
+  Eigen::Matrix3d A;
+  A << 0, 1, 0, w * w, 0, -w * w, k.k1, k.k2, k.k3;
+  return A;
+}
+
+Poles poles_for_gains(const FeedbackGains& k, double w) {
+  Eigen::EigenSolver<Eigen::Matrix3d> es(closed_loop_matrix(k, w));
+  Poles p;
+  for (int i = 0; i < 3; ++i) p[i] = es.eigenvalues()(i);
+  std::sort(p.begin(), p.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
+  return p;
+}
+
+Eigen::Matrix3d closed_loop_transition(const FeedbackGains& k, double w, double dt) {
+  return (closed_loop_matrix(k, w) * dt).exp();
+}
+
+}  // namespace gaitkit::control
