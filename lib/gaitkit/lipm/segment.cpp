@@ -35,6 +35,11 @@ AxisState AxisSegment::at(double tau) const {
   return s;
 }
 
+AxisSegment AxisSegment::truncated(double new_duration) const {
+  // alpha e^{w (tau - T)} = alpha e^{w (T' - T)} e^{w (tau - T')}
+  return AxisSegment(zmp_, omega_, new_duration, alpha_ * std::exp(omega_ * (new_duration - duration_)), beta_);
+}
+
 double AxisSegment::V() const { return alpha_ * decay_ + beta_; }
 double AxisSegment::W() const { return alpha_ * decay_ - beta_; }
 

@@ -29,6 +29,8 @@ class AxisSegment {
                                         double v0);
 
   AxisState at(double tau) const;  ///< exact closed form at local time tau
+  /// The same trajectory on [0, new_duration] (alpha re-referenced to the new end).
+  AxisSegment truncated(double new_duration) const;
   double omega() const { return omega_; }
   double duration() const { return duration_; }
   const Poly& zmp() const { return zmp_; }

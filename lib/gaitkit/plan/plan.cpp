@@ -118,7 +118,8 @@ Plan solve_rest_to_rest(std::vector<SegmentSpec> specs, double t0, const ComStat
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(K);
   if (lu.info() != Eigen::Success) throw NumericalError("rest-to-rest boundary-value problem is singular");
-  const Eigen::MatrixXd sol = lu.solve(rhs);
+  Eigen::MatrixXd sol = lu.solve(rhs);
+  sol += lu.solve(rhs - K * sol);  // one step of iterative refinement
   if (lu.info() != Eigen::Success || !sol.allFinite())
     throw NumericalError("rest-to-rest boundary-value problem could not be solved");
 

@@ -1,0 +1,73 @@
+#pragma once
+// Sec. V in one call (gait-react --push): estimated external force -> ZMP disturbance
+// (26)-(27) (ERRATA E11) -> selector and alpha (28) on all four bounds (ERRATA E12) ->
+// reactive step: the QP (19)-(21) on a window cut from the walk at t, from the COG state
+// x(T1) + alpha x_dis, xdot(T1) + alpha xdot_dis.
+//
+// The window (the stance foot fixed, `timing.first` = what remains of the current phase,
+// the next `window` steps free) ends at rest over its last foot, which the walk itself
+// does not: with no disturbance the window QP would already move the steps. The steps are
+// therefore moved by the difference between the window solutions from the disturbed and
+// from the ideal state (zero disturbance -> unchanged walk). Steps of the walk after the
+// window move with the last window step. The trajectory is the walk re-planned from the
+// disturbed state at t (replan.h), spliced onto the original before t.
+#include <array>
+#include <optional>
+
+#include "gaitkit/control/disturbance.h"
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/footsteps.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/react/placement.h"
+#include "gaitkit/robot/robot.h"
+
+namespace gaitkit::react {
+
+/// The estimated form of gaitkit.push/1.
+struct EstimatedPush {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< filtered F_ext at the base, N
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< base point x_B, m
+  std::optional<double> mass;
+  std::array<Eigen::Vector2d, 2> disturbance{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::optional<std::array<std::array<double, 2>, 2>> support;  ///< [lower, upper] per axis, rel. to the ZMP
+};
+
+/// Reads the estimated form; a "series" is interpolated at time t.
+EstimatedPush estimated_push_from_document(const io::Document& doc, double t);
+
+struct PushReactionOptions {
+  int window = 3;
+  PlacementOptions placement;
+  double mass = 0;                                   ///< kg
+  std::array<std::array<double, 2>, 2> support{};   ///< [lower, upper] per axis, rel. to the ZMP
+};
+
+struct PushReaction {
+  double t = 0;
+  Eigen::Vector2d p_dis = Eigen::Vector2d::Zero();
+  std::array<control::Selection, 2> selection;
+  bool stepped = false;                 ///< false: everything went to feedback
+  std::vector<int> window_steps;        ///< walk indices of the window (fixed then free)
+  std::optional<Placement> placement;   ///< from the disturbed state
+  plan::Footsteps window;               ///< window with its steps at the undisturbed solution
+  std::vector<Eigen::Vector2d> deltas;  ///< per walk step (x, y)
+  plan::Footsteps walk;                 ///< the modified walk
+  plan::Plan trajectory;                ///< original before t, re-planned after
+};
+
+/// The window document of a rest walk at time t (single start in SS, double in DS).
+plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
+                           int n_free, std::vector<int>* window_steps);
+
+PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
+                           const PushReactionOptions& opt);
+
+/// The selector bounds (28) relative to the ideal ZMP at t from the robot's sole
+/// rectangles: the stance sole in SS, the axis-aligned box of both soles in DS (each sole
+/// rotated by its step's yaw), per axis [lower, upper]. InputError in a rest segment.
+std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot, const plan::Footsteps& walk,
+                                                       const plan::Plan& plan, double t);
+
+io::Json push_reaction_to_json(const PushReaction& r, const plan::Footsteps& reference);
+
+}  // namespace gaitkit::react

@@ -1,0 +1,142 @@
+// gait-react: modified footsteps and trajectory after a disturbance (Morisawa et al. 2010).
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <sstream>
+
+#include "gaitkit/io/cli.h"
+#include "gaitkit/io/output.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/plan/plan_io.h"
+#include "gaitkit/react/placement.h"
+#include "gaitkit/react/push_reaction.h"
+#include "gaitkit/react/replan.h"
+#include "gaitkit/robot/robot_json.h"
+
+namespace {
+
+std::vector<double> parse_list(const std::string& text, const char* flag) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || !std::isfinite(v))
+      throw gaitkit::InputError(std::string(flag) + ": '" + item + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return gaitkit::io::run_tool("gait-react", [&]() -> int {
+    using namespace gaitkit;
+    CLI::App app{
+        "gait-react: modified footsteps and trajectory after a disturbance.\n\n"
+        "Examples:\n"
+        "  # foot placement by the QP (21) for the current state of a single/double start\n"
+        "  gait-react data/plans/single-start.json --weights 1,1,2,4 -o moved.json --trajectory traj.csv\n"
+        "  # immediate modification of step 3 at t = 2.5 s (Fig. 2)\n"
+        "  gait-react data/plans/straight.json --at 2.5 --change 3:x=0.55,y=0.1 --trajectory traj.csv\n"
+        "  # a push: ZMP disturbance, selector, reactive step on the next 3 steps\n"
+        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n"};
+    std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
+    std::string change, push_file, robot_file;
+    double dt = 0.005, at = NAN;
+    int window = 3;
+    std::optional<double> max_dev;
+    app.add_option("FILE", input, "footsteps document (gaitkit.footsteps/1), or - for stdin")->required();
+    app.add_option("-o,--output", output, "modified footsteps document, or - for stdout (default)");
+    app.add_option("--trajectory", trajectory, "also write the new trajectory (gait-plan's CSV)");
+    app.add_option("--dt", dt, "trajectory sampling period, s")->check(CLI::PositiveNumber);
+    app.add_option("--terminal", terminal, "foot: COG at rest over the last foot (paper); zmp: over the last ZMP point")
+        ->check(CLI::IsMember({"foot", "zmp"}));
+    app.add_option("--weights", weights, "diagonal of Q, one per free step (default: qp.weights or 1)");
+    app.add_option("--axes", axes, "axes to re-plan: x, y or x,y");
+    app.add_option("--max-deviation", max_dev, "bound |x_f - x_ref| per free step and axis, m")->check(CLI::NonNegativeNumber);
+    app.add_option("--at", at, "time of the modification or push, s");
+    app.add_option("--change", change, "immediate modification K:x=..,y=..[,z=..][,yaw=..] (with --at)");
+    app.add_option("--method", method, "with --change: analytic (reference [9]) or preview")
+        ->check(CLI::IsMember({"analytic", "preview"}));
+    app.add_option("--push", push_file, "estimated push document gaitkit.push/1 (with --at)");
+    app.add_option("--robot", robot_file, "robot document (mass, support polygon) for --push");
+    app.add_option("--window", window, "free steps of the reactive window (--push)")->check(CLI::PositiveNumber);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : io::kExitInput;
+    }
+    if (!change.empty() && !push_file.empty()) throw InputError("--change and --push are exclusive");
+    if ((!change.empty() || !push_file.empty()) && std::isnan(at)) throw InputError("--change and --push need --at");
+    if (!trajectory.empty() && trajectory == output) throw InputError("-o and --trajectory name the same file");
+
+    react::PlacementOptions popt;
+    popt.terminal = terminal == "foot" ? react::Terminal::Foot : react::Terminal::Zmp;
+    if (!weights.empty()) popt.weights = parse_list(weights, "--weights");
+    for (double w : popt.weights)
+      if (!(w > 0)) throw InputError("--weights: weights must be positive, got " + std::to_string(w));
+    popt.axes = {axes.find('x') != std::string::npos, axes.find('y') != std::string::npos};
+    if (axes != "x" && axes != "y" && axes != "x,y" && axes != "y,x") throw InputError("--axes: expected x, y or x,y");
+    popt.max_deviation = max_dev;
+
+    const plan::Footsteps steps = plan::load_footsteps(input);
+    io::Json doc;
+    std::unique_ptr<io::OutputFile> traj;
+    if (!trajectory.empty()) traj = std::make_unique<io::OutputFile>(trajectory);
+
+    if (!change.empty()) {  // Sec. II, Fig. 2
+      if (steps.phase != plan::StartPhase::Rest)
+        io::fail(steps.source, io::Json::json_pointer("/start/phase"), "--change needs a \"rest\" walk");
+      const plan::Plan current = plan::plan_analytic(steps);
+      const plan::Footsteps changed = react::apply_change(steps, react::parse_step_change(change));
+      const plan::PlanState now = current.at(at);
+      const plan::ComState x_at{Eigen::Vector2d(now.axis[0].x, now.axis[0].v), Eigen::Vector2d(now.axis[1].x, now.axis[1].v)};
+      const plan::Plan replanned = react::replan_from(changed, current, at, x_at);  // validates --at too
+      doc = plan::footsteps_to_json(changed);
+      if (traj) {
+        if (method == "analytic")
+          plan::write_trajectory_csv(react::splice(current, at, replanned), dt, *traj);
+        else
+          react::write_preview_modification_csv(steps, changed, at, dt, *traj);
+      }
+    } else if (!push_file.empty()) {  // Sec. V
+      if (steps.phase != plan::StartPhase::Rest)
+        io::fail(steps.source, io::Json::json_pointer("/start/phase"), "--push needs a \"rest\" walk");
+      const plan::Plan current = plan::plan_analytic(steps);
+      const react::EstimatedPush push = react::estimated_push_from_document(io::load_document(push_file, "push"), at);
+      react::PushReactionOptions ropt;
+      ropt.window = window;
+      ropt.placement = popt;
+      std::optional<robot::Robot> rob;
+      if (!robot_file.empty()) rob = robot::load_robot(robot_file);
+      if (push.mass) ropt.mass = *push.mass;
+      else if (rob) ropt.mass = rob->mass;
+      else throw InputError(io::source_name(push_file) + ": /: no \"mass\" and no --robot: the total mass is needed by (26)-(27)");
+      if (push.support) ropt.support = *push.support;
+      else if (rob) ropt.support = react::support_about_zmp(*rob, steps, current, at);
+      else throw InputError(io::source_name(push_file) + ": /: no \"support\" and no --robot: the support bounds are needed by (28)");
+      const react::PushReaction r = react::react_to_push(steps, current, at, push, ropt);
+      doc = plan::footsteps_to_json(r.walk);
+      doc["reaction"] = react::push_reaction_to_json(r, steps);
+      if (traj) plan::write_trajectory_csv(r.trajectory, dt, *traj);
+    } else {  // Sec. IV: the QP for the current state
+      if (!std::isnan(at)) throw InputError("--at needs --change or --push");
+      const react::Placement pl = react::place_footsteps(steps, popt);
+      doc = plan::footsteps_to_json(pl.result);
+      doc["reaction"] = react::placement_to_json(pl, steps);
+      if (traj) plan::write_trajectory_csv(plan::plan_analytic(pl.result), dt, *traj);
+    }
+    io::OutputFile out(output);
+    out.write(doc.dump(2) + "\n");
+    if (traj) traj->commit();
+    out.commit();
+    return 0;
+  });
+}
