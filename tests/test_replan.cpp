@@ -25,7 +25,7 @@ TEST_P(Modification, ContinuousAtTheSpliceImposedStepHonouredEndsAtRest) {
   const auto current = plan::plan_analytic(walk);
   react::StepChange ch = react::parse_step_change("4:x=0.65,y=0.15");
   const auto changed = react::apply_change(walk, ch);
-  const auto re = react::replan_from(changed, current, t, state_at(current, t));
+  const auto re = react::replan_from(changed, walk, current, t, state_at(current, t));
   const auto spliced = react::splice(current, t, re);
   const auto before = current.at(t - 1e-12), after = spliced.at(t);
   for (int a = 0; a < 2; ++a) {
@@ -66,7 +66,7 @@ TEST(Modification, CloserChangesGiveLargerZmpExcursions) {
   const auto current = plan::plan_analytic(walk);
   const auto changed = react::apply_change(walk, react::parse_step_change("4:x=0.7"));
   auto excursion = [&](double t) {
-    const auto re = react::replan_from(changed, current, t, state_at(current, t));
+    const auto re = react::replan_from(changed, walk, current, t, state_at(current, t));
     const auto ideal = plan::plan_analytic(changed);
     double m = 0;
     for (double tt = t; tt < re.t_end(); tt += 0.01) m = std::max(m, std::abs(re.at(tt).axis[0].p - ideal.at(tt).axis[0].p));
@@ -80,11 +80,11 @@ TEST(Modification, PastStepsCannotChange) {
   const auto walk = test::footsteps(test::walk_json(8, "rest"));
   const auto current = plan::plan_analytic(walk);
   const auto changed = react::apply_change(walk, react::parse_step_change("2:x=0.3"));
-  EXPECT_THROW(react::replan_from(changed, current, 3.0, state_at(current, 3.0)), InputError);
+  EXPECT_THROW(react::replan_from(changed, walk, current, 3.0, state_at(current, 3.0)), InputError);
   EXPECT_THROW(react::apply_change(walk, react::parse_step_change("8:x=0.3")), InputError);
   EXPECT_THROW(react::parse_step_change("3:q=1"), InputError);
   EXPECT_THROW(react::parse_step_change("x=1"), InputError);
-  EXPECT_THROW(react::replan_from(changed, current, 99.0, state_at(current, 1.0)), InputError);
+  EXPECT_THROW(react::replan_from(changed, walk, current, 99.0, state_at(current, 1.0)), InputError);
 }
 
 TEST(PushReaction, SmallPushGoesToFeedbackLargeOneMovesSteps) {

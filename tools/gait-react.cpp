@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       const plan::Footsteps changed = react::apply_change(steps, react::parse_step_change(change));
       const plan::PlanState now = current.at(at);
       const plan::ComState x_at{Eigen::Vector2d(now.axis[0].x, now.axis[0].v), Eigen::Vector2d(now.axis[1].x, now.axis[1].v)};
-      const plan::Plan replanned = react::replan_from(changed, current, at, x_at);  // validates --at too
+      const plan::Plan replanned = react::replan_from(changed, steps, current, at, x_at);  // validates --at too
       doc = plan::footsteps_to_json(changed);
       if (traj) {
         if (method == "analytic")

@@ -1,5 +1,6 @@
 #include "gaitkit/react/push_reaction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -98,41 +99,40 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
   return w;
 }
 
-PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
+PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                           const std::array<double, 2>& alpha, const std::array<Eigen::Vector2d, 2>& dis,
                            const PushReactionOptions& opt) {
-  if (!(t >= plan.t_begin() && t < plan.t_end()))
-    throw InputError("--at " + fmt(t) + ": outside the walk [" + fmt(plan.t_begin()) + ", " + fmt(plan.t_end()) + ")");
   PushReaction r;
   r.t = t;
   const plan::PlanState ideal = plan.at(t);
-  const std::size_t j = ideal.segment;
-  const double w = plan.segments()[j].spec.omega;
-  const Eigen::Vector3d zmp(ideal.axis[0].p, ideal.axis[1].p,
-                            plan.segments()[j].spec.zmp_start.z());
-  r.p_dis = control::zmp_disturbance(push.point, zmp, push.force, opt.mass, plan.gravity());  // ERRATA E11
   plan::ComState disturbed, undisturbed;
   for (int a = 0; a < 2; ++a) {
-    const Eigen::Vector2d& d = push.disturbance[a];
-    r.selection[a] = control::select(d(0), d(1), r.p_dis(a), w, opt.support[a][0], opt.support[a][1]);  // ERRATA E12
     undisturbed[a] = {ideal.axis[a].x, ideal.axis[a].v};
-    disturbed[a] = undisturbed[a] + r.selection[a].alpha * d;  // x(T1) += alpha x_dis, ...
+    disturbed[a] = undisturbed[a] + alpha[a] * dis[a];  // x(T1) += alpha x_dis, xdot(T1) += alpha xdot_dis
   }
   r.walk = walk;
   r.deltas.assign(walk.steps.size(), Eigen::Vector2d::Zero());
-  r.stepped = r.selection[0].alpha != 0 || r.selection[1].alpha != 0;
+  r.stepped = alpha[0] != 0 || alpha[1] != 0;
   if (r.stepped) {
-    const plan::Footsteps win0 = cut_window(walk, plan, t, undisturbed, opt.window, &r.window_steps);
     // Axes whose disturbance stays within the bounds go entirely to the feedback.
     PlacementOptions popt = opt.placement;
-    for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && r.selection[a].alpha != 0;
+    for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && alpha[a] != 0;
     PlacementOptions unbounded = popt;
     unbounded.max_deviation.reset();
     unbounded.use_document_bounds = false;
+    const plan::Footsteps win0 = cut_window(walk, plan, t, undisturbed, opt.window, &r.window_steps);
     const Placement base = place_footsteps(win0, unbounded);
-    // Window consistent with the ideal state: its steps at the undisturbed solution.
+    // Window consistent with the ideal state: its steps at the undisturbed solution; the
+    // locked steps may not move from there.
     plan::Footsteps win = base.result;
     win.start_com = disturbed;
+    for (std::size_t i = 0; i < r.window_steps.size(); ++i) {
+      plan::Step& st = win.steps[i];
+      if (std::find(opt.locked.begin(), opt.locked.end(), r.window_steps[i]) == opt.locked.end()) continue;
+      for (int a = 0; a < 2; ++a) st.bounds[a] = std::array<double, 2>{st.position(a), st.position(a)};
+    }
     win.document = footsteps_to_json(win);
+    popt.use_document_bounds = true;
     const Placement moved = place_footsteps(win, popt);
     const int nw = int(r.window_steps.size());
     const auto free = free_steps(win);
@@ -148,7 +148,28 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
     r.placement = moved;
     r.window = win;
   }
-  r.trajectory = splice(plan, t, replan_from(r.walk, plan, t, disturbed));
+  r.trajectory = splice(plan, t, replan_from(r.walk, walk, plan, t, disturbed));
+  return r;
+}
+
+PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
+                           const PushReactionOptions& opt) {
+  if (!(t >= plan.t_begin() && t < plan.t_end()))
+    throw InputError("--at " + fmt(t) + ": outside the walk [" + fmt(plan.t_begin()) + ", " + fmt(plan.t_end()) + ")");
+  const plan::PlanState ideal = plan.at(t);
+  const plan::Segment& seg = plan.segments()[ideal.segment];
+  const Eigen::Vector3d zmp(ideal.axis[0].p, ideal.axis[1].p, seg.spec.zmp_start.z());
+  const Eigen::Vector2d p_dis = control::zmp_disturbance(push.point, zmp, push.force, opt.mass, plan.gravity());  // E11
+  std::array<control::Selection, 2> sel;
+  std::array<double, 2> alpha{};
+  for (int a = 0; a < 2; ++a) {
+    const Eigen::Vector2d& d = push.disturbance[a];
+    sel[a] = control::select(d(0), d(1), p_dis(a), seg.spec.omega, opt.support[a][0], opt.support[a][1]);  // E12
+    alpha[a] = sel[a].alpha;
+  }
+  PushReaction r = reactive_step(walk, plan, t, alpha, push.disturbance, opt);
+  r.p_dis = p_dis;
+  r.selection = sel;
   return r;
 }
 

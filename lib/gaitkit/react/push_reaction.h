@@ -40,6 +40,7 @@ struct PushReactionOptions {
   PlacementOptions placement;
   double mass = 0;                                   ///< kg
   std::array<std::array<double, 2>, 2> support{};   ///< [lower, upper] per axis, rel. to the ZMP
+  std::vector<int> locked;  ///< walk steps that must not move (e.g. the swing foot just before landing)
 };
 
 struct PushReaction {
@@ -58,6 +59,13 @@ struct PushReaction {
 /// The window document of a rest walk at time t (single start in SS, double in DS).
 plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
                            int n_free, std::vector<int>* window_steps);
+
+/// The reactive step alone: COG state at t = ideal + alpha[a] * dis[a] per axis; the window
+/// QP moves the free steps (locked ones stay), the walk is re-planned from that state.
+/// `previous` is the walk `plan` was made from. r.selection is left to the caller.
+PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                           const std::array<double, 2>& alpha, const std::array<Eigen::Vector2d, 2>& dis,
+                           const PushReactionOptions& opt);
 
 PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
                            const PushReactionOptions& opt);

@@ -20,35 +20,41 @@ std::string fmt(double v) {
 }
 }  // namespace
 
-plan::Plan replan_from(const plan::Footsteps& walk, const plan::Plan& current, double t, const plan::ComState& x_at) {
+plan::Plan replan_from(const plan::Footsteps& walk, const plan::Footsteps& previous, const plan::Plan& current, double t,
+                       const plan::ComState& x_at) {
   if (!(t >= current.t_begin() && t < current.t_end()))
     throw InputError("--at " + fmt(t) + ": outside the walk [" + fmt(current.t_begin()) + ", " + fmt(current.t_end()) + ")");
   std::vector<plan::SegmentSpec> specs = plan::layout(walk);
-  const auto& old = current.segments();
+  const std::vector<plan::SegmentSpec> old = plan::layout(previous);
   if (specs.size() != old.size()) throw InputError(walk.source + ": the modified walk has a different segment layout");
-  std::size_t j = current.segment_at(t);
+  // The segment containing t, by the walk's own timing.
+  std::vector<double> t0(specs.size());
+  double acc = current.t_begin();
+  for (std::size_t i = 0; i < specs.size(); ++i) t0[i] = acc, acc += specs[i].duration;
+  std::size_t j = 0;
+  while (j + 1 < specs.size() && t >= t0[j + 1]) ++j;
   // A remainder shorter than this is merged into the next segment (a bump on a vanishing
   // interval would be ill-conditioned).
-  if (old[j].t_end() - t < 1e-6 && j + 1 < old.size()) ++j;
+  if (t0[j] + specs[j].duration - t < 1e-6 && j + 1 < specs.size()) ++j;
   if (j + 1 >= specs.size())
     throw InputError("--at " + fmt(t) + ": in the final rest segment, nothing is left to re-plan");
   // Past ZMP points cannot change.
   for (std::size_t i = 0; i <= j; ++i) {
-    const bool start_changed = (specs[i].zmp_start.head<2>() - old[i].spec.zmp_start.head<2>()).norm() > 1e-12;
-    const bool end_changed = i < j && (specs[i].zmp_end.head<2>() - old[i].spec.zmp_end.head<2>()).norm() > 1e-12;
+    const bool start_changed = (specs[i].zmp_start.head<2>() - old[i].zmp_start.head<2>()).norm() > 1e-12;
+    const bool end_changed = i < j && (specs[i].zmp_end.head<2>() - old[i].zmp_end.head<2>()).norm() > 1e-12;
     if (start_changed || end_changed)
       throw InputError("--at " + fmt(t) + ": the change moves a ZMP point of segment " + std::to_string(i) +
                        ", which was already used before t (its step has landed)");
   }
   const plan::PlanState now = current.at(t);
-  const double elapsed = std::max(0.0, t - old[j].t_start);
+  const plan::Segment& cur = current.segments()[now.segment];
+  const double elapsed = std::max(0.0, t - t0[j]);
   plan::SegmentSpec& rem = specs[j];
   const double frac = elapsed / rem.duration;
   rem.duration -= elapsed;
   rem.com_z_start = rem.com_z_start + (rem.com_z_end - rem.com_z_start) * frac;
   for (int a = 0; a < 2; ++a) {
-    const std::size_t jj = current.segment_at(t);  // the segment really containing t
-    const double pdot = old[jj].axis[a].zmp().d1(t - old[jj].t_start);
+    const double pdot = cur.axis[a].zmp().d1(t - cur.t_start);
     rem.zmp_start(a) = now.axis[a].p;
     rem.zmp[a] = lipm::zmp_cubic(now.axis[a].p, pdot, rem.zmp_end(a), 0.0, rem.duration);
   }

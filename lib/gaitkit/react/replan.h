@@ -13,11 +13,13 @@
 
 namespace gaitkit::react {
 
-/// Re-plans the rest walk `walk` (whose segment timing equals that of `current`'s
-/// footsteps) from COG state `x_at` at time t. The ZMP of the current segment starts from
-/// `current`'s ZMP value and velocity at t. InputError if t is outside the walk or in its
-/// final rest segment, or if `walk` changes a ZMP point that was already used before t.
-plan::Plan replan_from(const plan::Footsteps& walk, const plan::Plan& current, double t, const plan::ComState& x_at);
+/// Re-plans the rest walk `walk` (same timing as `previous`, the walk `current` was
+/// planned from; `current` may itself be a spliced plan) from COG state `x_at` at time t.
+/// The ZMP of the current segment starts from `current`'s ZMP value and velocity at t.
+/// InputError if t is outside the walk or in its final rest segment, or if `walk` moves a
+/// ZMP point of `previous` that was already used before t.
+plan::Plan replan_from(const plan::Footsteps& walk, const plan::Footsteps& previous, const plan::Plan& current, double t,
+                       const plan::ComState& x_at);
 
 /// `before` up to t followed by `after` (which starts at t): COG position and velocity are
 /// continuous at t when `after` starts from `before`'s state there.

@@ -1,0 +1,39 @@
+#pragma once
+// The simulation form of gaitkit.push/1: onset (absolute, or a step's single-support
+// phase + fraction of it), duration, profile (rectangle, half-sine, or a CSV time series),
+// peak magnitude, direction in the horizontal plane and application height.
+// Impulse = integral of the force over time.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/plan.h"
+
+namespace gaitkit::sim {
+
+enum class Profile { Rectangle, HalfSine, Series };
+
+struct SimPush {
+  double onset = 0;        ///< s
+  double duration = 0.1;   ///< s
+  Profile profile = Profile::Rectangle;
+  double magnitude = 0;    ///< peak force, N
+  double direction = 0;    ///< rad, from +x towards +y
+  double height = 0;       ///< application height (recorded; the LIPM plant applies it at the COG)
+  std::vector<std::array<double, 4>> series;  ///< [t from onset, fx, fy, fz] for Profile::Series
+
+  Eigen::Vector3d force(double t) const;  ///< applied force at absolute time t
+  double impulse() const;                  ///< N s, |integral of the force|
+  /// A push with this profile delivering `impulse` (N s): magnitude set accordingly.
+  static SimPush with_impulse(double impulse, double onset, double duration, double direction_rad, Profile p);
+};
+
+/// Reads the simulation form; an onset {"step": k, "fraction": f} is resolved on `plan`
+/// (start of the single support on step k + f of its duration). CSV profiles are read
+/// relative to the push document's directory.
+SimPush sim_push_from_document(const io::Document& doc, const std::string& path, const plan::Plan& plan);
+
+io::Json sim_push_to_json(const SimPush& p);
+
+}  // namespace gaitkit::sim

@@ -1,0 +1,62 @@
+#pragma once
+// Sensors as a real robot logs them: a 6-axis force/torque sensor per ankle (ground
+// reaction of that foot expressed at a frame a height d above the sole), the base linear
+// acceleration from an IMU; each channel with white noise, a constant bias and a pure
+// delay. The measured ZMP from the two wrenches is the standard formula (Kajita et al.,
+// "Introduction to Humanoid Robotics", Sec. 3.3):
+//   p_x,i = (-tau_y,i - f_x,i d_i) / f_z,i + s_x,i,   p_y,i = (tau_x,i - f_y,i d_i) / f_z,i + s_y,i,
+//   p = (p_R f_z,R + p_L f_z,L) / (f_z,R + f_z,L).
+#include <Eigen/Core>
+#include <deque>
+#include <random>
+
+namespace gaitkit::sim {
+
+struct Wrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< about the sensor origin
+};
+
+/// The wrench at a sensor at `sensor` (world position) of a force `f` applied at the
+/// centre of pressure `cop` on the ground.
+Wrench wrench_at_sensor(const Eigen::Vector3d& f, const Eigen::Vector3d& cop, const Eigen::Vector3d& sensor);
+
+/// The ZMP of one foot from its sensor wrench (sensor at world `sensor`, height d above
+/// the sole plane z = sole_z). Returns false when f_z is too small to define it.
+bool foot_zmp(const Wrench& w, const Eigen::Vector3d& sensor, double sole_z, Eigen::Vector2d& zmp);
+
+/// The ZMP of both feet together (weighted by f_z). Returns false without contact.
+bool measured_zmp(const Wrench& right, const Eigen::Vector3d& sensor_r, const Wrench& left,
+                  const Eigen::Vector3d& sensor_l, double sole_z, Eigen::Vector2d& zmp);
+
+struct ChannelNoise {
+  double std = 0;    ///< white noise standard deviation per component
+  double bias = 0;   ///< constant bias per component
+  double delay = 0;  ///< pure delay, s
+};
+
+/// A delayed, biased, noisy measurement channel of N components sampled every dt.
+template <int N>
+class Channel {
+ public:
+  using Vec = Eigen::Matrix<double, N, 1>;
+  Channel(const ChannelNoise& n, double dt, std::uint64_t seed)
+      : noise_(n), delay_ticks_(std::size_t(std::llround(n.delay / dt))), rng_(seed) {}
+  /// Pushes the true value, returns the measurement of the current tick.
+  Vec measure(const Vec& truth) {
+    buf_.push_back(truth);
+    while (buf_.size() > delay_ticks_ + 1) buf_.pop_front();
+    Vec v = buf_.front();
+    for (int i = 0; i < N; ++i) v(i) += noise_.bias + (noise_.std > 0 ? noise_.std * gauss_(rng_) : 0.0);
+    return v;
+  }
+
+ private:
+  ChannelNoise noise_;
+  std::size_t delay_ticks_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> gauss_{0.0, 1.0};
+  std::deque<Vec> buf_;
+};
+
+}  // namespace gaitkit::sim

@@ -1,0 +1,79 @@
+#include "gaitkit/sim/support.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gaitkit::sim {
+
+namespace {
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d = b - a;
+  const double l2 = d.squaredNorm();
+  if (l2 == 0) return a;
+  return a + std::clamp((p - a).dot(d) / l2, 0.0, 1.0) * d;
+}
+}  // namespace
+
+Polygon Polygon::hull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  pts.erase(std::unique(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return (a - b).norm() == 0; }), pts.end());
+  Polygon poly;
+  if (pts.size() < 3) {
+    poly.v_ = pts;
+    return poly;
+  }
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const auto& p : pts) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  poly.v_ = h;
+  return poly;
+}
+
+Polygon Polygon::rectangle(const Eigen::Vector2d& origin, double yaw, double bx0, double bx1, double by0, double by1) {
+  const Eigen::Rotation2Dd R(yaw);
+  return hull({origin + R * Eigen::Vector2d(bx0, by0), origin + R * Eigen::Vector2d(bx1, by0),
+               origin + R * Eigen::Vector2d(bx1, by1), origin + R * Eigen::Vector2d(bx0, by1)});
+}
+
+bool Polygon::contains(const Eigen::Vector2d& p, double margin) const { return signed_distance(p) <= margin; }
+
+double Polygon::signed_distance(const Eigen::Vector2d& p) const {
+  const std::size_t n = v_.size();
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  double dmin = std::numeric_limits<double>::infinity();
+  bool inside = n >= 3;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& a = v_[i];
+    const auto& b = v_[(i + 1) % n];
+    dmin = std::min(dmin, (closest_on_segment(a, b, p) - p).norm());
+    if (cross(a, b, p) < 0) inside = false;
+  }
+  return inside ? -dmin : dmin;
+}
+
+Eigen::Vector2d Polygon::project(const Eigen::Vector2d& p) const {
+  if (v_.size() >= 3 && signed_distance(p) <= 0) return p;
+  Eigen::Vector2d best = v_.empty() ? p : v_[0];
+  double dmin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < v_.size(); ++i) {
+    const Eigen::Vector2d c = closest_on_segment(v_[i], v_[(i + 1) % v_.size()], p);
+    const double d = (c - p).norm();
+    if (d < dmin) dmin = d, best = c;
+  }
+  return best;
+}
+
+}  // namespace gaitkit::sim

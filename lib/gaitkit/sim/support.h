@@ -1,0 +1,29 @@
+#pragma once
+// Support polygons: the sole rectangles of the feet on the ground (yawed with their
+// steps), their convex hull in double support, and the saturation of a commanded ZMP to
+// the polygon (closest point).
+#include <Eigen/Core>
+#include <vector>
+
+namespace gaitkit::sim {
+
+/// A convex polygon, vertices counter-clockwise.
+class Polygon {
+ public:
+  Polygon() = default;
+  /// Convex hull of the points (Andrew's monotone chain).
+  static Polygon hull(std::vector<Eigen::Vector2d> points);
+  /// Rectangle [bx0, bx1] x [by0, by1] in a frame at `origin` rotated by `yaw`.
+  static Polygon rectangle(const Eigen::Vector2d& origin, double yaw, double bx0, double bx1, double by0, double by1);
+  const std::vector<Eigen::Vector2d>& vertices() const { return v_; }
+  bool contains(const Eigen::Vector2d& p, double margin = 0) const;
+  /// Signed distance: negative inside (distance to the boundary), positive outside.
+  double signed_distance(const Eigen::Vector2d& p) const;
+  /// The closest point of the polygon (p itself when inside).
+  Eigen::Vector2d project(const Eigen::Vector2d& p) const;
+
+ private:
+  std::vector<Eigen::Vector2d> v_;
+};
+
+}  // namespace gaitkit::sim

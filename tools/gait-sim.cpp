@@ -1,0 +1,193 @@
+// gait-sim: closed-loop push simulation, strategy comparison and recovery maps.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "gaitkit/io/cli.h"
+#include "gaitkit/io/csv.h"
+#include "gaitkit/io/output.h"
+#include "gaitkit/plan/footsteps.h"
+#include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/sweep.h"
+
+namespace {
+
+using namespace gaitkit;
+
+control::Poles parse_poles(const std::string& text) {
+  const auto v = sim::parse_range(text, "--poles");
+  if (v.size() != 3) throw InputError("--poles: expected three poles a,b,c, got '" + text + "'");
+  for (double p : v)
+    if (!(p < 0)) throw InputError("--poles: poles must be negative, got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
+struct Common {
+  std::string walk, robot;
+  double dt = 0.001, lpf = 20, lock = 0.2, fall = 0.25, settle = 1.0, force_std = 0, torque_std = 0, imu_std = 0;
+  double imu_bias = 0, force_delay = 0, imu_delay = 0;
+  std::string poles, strategy = "combined";
+  bool limit = false;
+  std::optional<double> max_dev;
+  int window = 3;
+  std::uint64_t seed = 1;
+
+  void add(CLI::App* app, bool strategy_list) {
+    app->add_option("WALK", walk, "rest walk (gaitkit.footsteps/1), or - for stdin")->required();
+    app->add_option("--robot", robot, "robot document (gaitkit.robot/1)")->required();
+    app->add_option("--dt", dt, "control period, s (must divide the phases)")->check(CLI::PositiveNumber);
+    app->add_option("--poles", poles, "feedback poles a,b,c (default -0.5,-omega,-20)");
+    app->add_flag("--limit-poles", limit, "use the limit {0, -omega, -inf} of (10)");
+    app->add_option("--lpf-cutoff", lpf, "estimator low-pass cut-off, rad/s")->check(CLI::PositiveNumber);
+    app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none"
+                                                          : "combined (default), feedback, step or none");
+    app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(CLI::NonNegativeNumber);
+    app->add_option("--max-deviation", max_dev, "bound on step modifications, m")->check(CLI::NonNegativeNumber);
+    app->add_option("--window", window, "free steps of the reactive window")->check(CLI::PositiveNumber);
+    app->add_option("--fall-distance", fall, "COG deviation declared a fall, m")->check(CLI::PositiveNumber);
+    app->add_option("--settle", settle, "simulated time after the plan, s")->check(CLI::NonNegativeNumber);
+    app->add_option("--force-noise", force_std, "F/T force noise std, N")->check(CLI::NonNegativeNumber);
+    app->add_option("--torque-noise", torque_std, "F/T torque noise std, N m")->check(CLI::NonNegativeNumber);
+    app->add_option("--imu-noise", imu_std, "IMU noise std, m/s^2")->check(CLI::NonNegativeNumber);
+    app->add_option("--imu-bias", imu_bias, "IMU bias, m/s^2");
+    app->add_option("--force-delay", force_delay, "F/T delay, s")->check(CLI::NonNegativeNumber);
+    app->add_option("--imu-delay", imu_delay, "IMU delay, s")->check(CLI::NonNegativeNumber);
+    app->add_option("--seed", seed, "noise seed");
+  }
+  sim::SimConfig config() const {
+    sim::SimConfig c;
+    c.dt = dt;
+    if (!poles.empty()) c.poles = parse_poles(poles);
+    c.limit_poles = limit;
+    c.lpf_cutoff = lpf;
+    c.lock = lock;
+    c.max_deviation = max_dev;
+    c.window = window;
+    c.fall_distance = fall;
+    c.settle = settle;
+    c.sensors.force = {force_std, 0, force_delay};
+    c.sensors.torque = {torque_std, 0, force_delay};
+    c.sensors.imu = {imu_std, imu_bias, imu_delay};
+    c.sensors.seed = seed;
+    return c;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return io::run_tool("gait-sim", [&]() -> int {
+    CLI::App app{
+        "gait-sim: closed-loop push simulation (Morisawa et al. 2010, corrected), strategy comparison, recovery maps.\n\n"
+        "Examples:\n"
+        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+        "      -o log.csv --summary summary.json\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
+        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"};
+    app.require_subcommand(1);
+    Common run_c, sweep_c;
+    std::string push_file, log_out, summary_out;
+    CLI::App* run = app.add_subcommand("run", "simulate one walk with an optional push");
+    run_c.add(run, false);
+    run->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
+    run->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
+    run->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
+
+    std::string impulse = "20", onset = "0", direction = "0", duration = "0.1", lpf_list, poles_list, map_out = "-";
+    std::string profile = "rectangle";
+    int ref_step = 3;
+    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    bool quiet = false;
+    CLI::App* sweep = app.add_subcommand("sweep", "recovery map over a grid of pushes");
+    sweep_c.add(sweep, true);
+    sweep->add_option("--impulse", impulse, "impulses a:b:n or list, N s");
+    sweep->add_option("--onset", onset, "onsets after the start of the reference single support, a:b:n or list, s");
+    sweep->add_option("--direction", direction, "directions, degrees from +x towards +y");
+    sweep->add_option("--duration", duration, "push durations, s");
+    sweep->add_option("--profile", profile, "rectangle or half-sine")->check(CLI::IsMember({"rectangle", "half-sine"}));
+    sweep->add_option("--sweep-lpf", lpf_list, "sweep the LPF cut-off too, rad/s");
+    sweep->add_option("--sweep-poles", poles_list, "sweep pole triples 'a,b,c;a,b,c;...'");
+    sweep->add_option("--reference-step", ref_step, "onsets are relative to the single support on this step");
+    sweep->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+    sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
+    sweep->add_option("-o,--output", map_out, "map CSV, or - for stdout (default)");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : io::kExitInput;
+    }
+
+    if (*run) {
+      const plan::Footsteps walk = plan::load_footsteps(run_c.walk);
+      const robot::Robot robot = robot::load_robot(run_c.robot);
+      sim::SimConfig cfg = run_c.config();
+      cfg.strategy = sim::strategy_from_string(run_c.strategy);
+      std::optional<sim::SimPush> push;
+      if (!push_file.empty())
+        push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
+      if (summary_out.empty()) summary_out = log_out == "-" ? "" : "-";
+      std::unique_ptr<io::OutputFile> log;
+      std::unique_ptr<io::CsvWriter> csv;
+      if (!log_out.empty()) {
+        log = std::make_unique<io::OutputFile>(log_out);
+        csv = std::make_unique<io::CsvWriter>(*log, sim::kLogHeader);
+      }
+      const sim::SimResult res =
+          sim::simulate(walk, robot, push, cfg, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
+      std::unique_ptr<io::OutputFile> meta, summary;
+      if (log && !log->is_stdout()) {
+        meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
+        meta->write(sim::log_meta_json(walk, robot, push, cfg, res).dump(2) + "\n");
+      }
+      if (!summary_out.empty()) {
+        summary = std::make_unique<io::OutputFile>(summary_out);
+        summary->write(sim::summary_to_json(res, cfg, robot, push).dump(2) + "\n");
+      }
+      if (csv) csv->flush();
+      if (log) log->commit();
+      if (meta) meta->commit();
+      if (summary) summary->commit();
+      return 0;
+    }
+
+    const plan::Footsteps walk = plan::load_footsteps(sweep_c.walk);
+    const robot::Robot robot = robot::load_robot(sweep_c.robot);
+    sim::SweepAxes axes;
+    axes.impulse = sim::parse_range(impulse, "--impulse");
+    axes.onset = sim::parse_range(onset, "--onset");
+    axes.direction_deg = sim::parse_range(direction, "--direction");
+    axes.duration = sim::parse_range(duration, "--duration");
+    for (double d : axes.duration)
+      if (!(d > 0)) throw InputError("--duration: push durations must be positive");
+    for (double j : axes.impulse)
+      if (!(j >= 0)) throw InputError("--impulse: impulses must be non-negative");
+    if (!lpf_list.empty()) axes.lpf_cutoff = sim::parse_range(lpf_list, "--sweep-lpf");
+    if (!poles_list.empty()) {
+      std::stringstream ss(poles_list);
+      std::string triple;
+      while (std::getline(ss, triple, ';')) axes.poles.push_back(parse_poles(triple));
+    }
+    axes.strategy.clear();
+    {
+      std::stringstream ss(sweep_c.strategy);
+      std::string s;
+      while (std::getline(ss, s, ',')) axes.strategy.push_back(sim::strategy_from_string(s));
+    }
+    axes.reference_step = ref_step;
+    axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
+    io::OutputFile out(map_out);
+    const auto cells = sim::run_sweep(walk, robot, axes, sweep_c.config(), threads,
+                                      [&](std::size_t done, std::size_t total) {
+                                        if (quiet) return;
+                                        if (done % std::max<std::size_t>(1, total / 100) == 0 || done == total)
+                                          std::fprintf(stderr, "\rgait-sim sweep: %zu/%zu cells (%3.0f%%)%s", done, total,
+                                                       100.0 * double(done) / double(total), done == total ? "\n" : "");
+                                      });
+    sim::write_sweep_csv(cells, out);
+    out.commit();
+    return 0;
+  });
+}
