@@ -34,9 +34,10 @@ struct PreviewParams {
 struct PreviewGains {
   double gi = 0;                                      ///< gain on the summed ZMP error
   Eigen::RowVector3d gx = Eigen::RowVector3d::Zero();  ///< state gain on [x, xdot, xddot]
-  /// Cumulative-form preview gains on p_ref(k+j), j = 1..N (index j-1).
+  /// Cumulative-form preview gains on p_ref(k+j), j = 1..N (index j-1), signed as in step().
   Eigen::VectorXd gp;
-  /// The same preview in incremental form, on Delta p_ref(k+j) = p_ref(k+j) - p_ref(k+j-1).
+  /// The same preview in Katayama's form du(k) = -gi p(k) - gx dX(k) - sum_j gd(j-1) p_ref(k+j)
+  /// (exact for an infinite horizon; step() uses gp): gd(j-1) = gp(j-1) - gp(j), see preview.cpp.
   Eigen::VectorXd gd;
   /// Solution P of the DARE of the augmented 4-state system (ZMP first).
   Eigen::Matrix4d riccati = Eigen::Matrix4d::Zero();
@@ -47,7 +48,9 @@ PreviewGains preview_gains(const PreviewParams& params);
 
 /// The preview controller for both axes x and y (one code path over the axis index).
 /// Holds the cart state and the summed error, so it can be stopped at any sample and
-/// continued with another reference (gait-react's immediate modification).
+/// continued with another reference (gait-react's immediate modification). The summed
+/// error starts at zero: rest over a constant reference is then an equilibrium only at the
+/// origin, so run it relative to the start point (see preview.cpp).
 class PreviewController {
  public:
   PreviewController(const PreviewParams& params, const PreviewGains& gains);
