@@ -1,0 +1,137 @@
+#include "gaitkit/robot/urdf.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <mutex>
+
+#include "gaitkit/io/error.h"
+#include "gaitkit/io/json.h"
+#include "gaitkit/robot/text.h"
+
+namespace gaitkit::robot {
+
+namespace {
+
+// Collects what urdfdom logs at error level while it parses. console_bridge's handler is
+// process-global, so parses are serialised and the previous handler and level restored.
+class CaptureErrors : public console_bridge::OutputHandler {
+ public:
+  CaptureErrors() : lock_(mutex()), previous_level_(console_bridge::getLogLevel()) {
+    console_bridge::useOutputHandler(this);
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
+  }
+  ~CaptureErrors() override {
+    console_bridge::restorePreviousOutputHandler();
+    console_bridge::setLogLevel(previous_level_);
+  }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    std::string t = text;
+    while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
+    if (!t.empty()) messages.push_back(t);
+  }
+  std::vector<std::string> messages;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  console_bridge::LogLevel previous_level_;
+};
+
+Eigen::Vector3d vec(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
+
+Eigen::Isometry3d isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  t.translation() = vec(p.position);
+  return t;
+}
+
+JointType joint_type(int t, const std::string& source, const std::string& name) {
+  switch (t) {
+    case urdf::Joint::REVOLUTE: return JointType::Revolute;
+    case urdf::Joint::CONTINUOUS: return JointType::Continuous;
+    case urdf::Joint::PRISMATIC: return JointType::Prismatic;
+    case urdf::Joint::FLOATING: return JointType::Floating;
+    case urdf::Joint::PLANAR: return JointType::Planar;
+    case urdf::Joint::FIXED: return JointType::Fixed;
+    default: throw InputError(source + ": malformed URDF: joint '" + name + "' has an unknown type");
+  }
+}
+
+std::string join(const std::vector<std::string>& parts) {
+  std::string s;
+  for (const auto& p : parts) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+}  // namespace
+
+Model parse_urdf(std::string_view xml, const std::string& source) {
+  urdf::ModelInterfaceSharedPtr parsed;
+  std::vector<std::string> errors;
+  {
+    CaptureErrors capture;
+    try {
+      parsed = urdf::parseURDF(std::string(xml));
+    } catch (const std::exception& e) {
+      capture.messages.push_back(e.what());
+    }
+    errors = capture.messages;
+  }
+  if (!parsed || !errors.empty())
+    throw InputError(source + ": malformed URDF: " + (errors.empty() ? "urdfdom could not parse it" : join(errors)));
+
+  Model m;
+  m.name = parsed->getName();
+  m.source = source;
+  for (const auto& [name, l] : parsed->links_) {
+    Link link;
+    link.name = name;
+    if (l->inertial) {
+      link.mass = l->inertial->mass;
+      link.com = vec(l->inertial->origin.position);
+      if (!std::isfinite(link.mass) || !link.com.allFinite())
+        throw InputError(source + ": malformed URDF: link '" + name + "': inertial is not finite");
+      if (link.mass < 0)
+        throw InputError(source + ": link '" + name + "': negative mass " + format_number(link.mass));
+    }
+    for (const auto& c : l->collision_array) {
+      if (!c || !c->geometry || c->geometry->type != urdf::Geometry::BOX) continue;
+      const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+      const Eigen::Isometry3d o = isometry(c->origin);
+      link.boxes.push_back({o.translation(), rpy_from_rotation(o.linear()), vec(box.dim)});
+    }
+    m.links.push_back(std::move(link));
+  }
+  for (const auto& [name, j] : parsed->joints_) {
+    Joint joint;
+    joint.name = name;
+    joint.type = joint_type(j->type, source, name);
+    joint.parent = m.find_link(j->parent_link_name);
+    joint.child = m.find_link(j->child_link_name);
+    joint.origin = isometry(j->parent_to_joint_origin_transform);
+    if (joint.movable() || joint.type == JointType::Planar) {
+      const Eigen::Vector3d axis = vec(j->axis);
+      if (!(axis.norm() > 0)) throw InputError(source + ": malformed URDF: joint '" + name + "' has a zero axis");
+      joint.axis = axis.normalized();
+    }
+    if (j->limits && (joint.type == JointType::Revolute || joint.type == JointType::Prismatic)) {
+      joint.lower = j->limits->lower;
+      joint.upper = j->limits->upper;
+    }
+    if (j->mimic) joint.mimic = Mimic{j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
+    m.joints.push_back(std::move(joint));
+  }
+  m.finalize();
+  return m;
+}
+
+Model load_urdf(const std::string& path) { return parse_urdf(io::read_text(path), io::source_name(path)); }
+
+}  // namespace gaitkit::robot
