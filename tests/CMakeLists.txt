@@ -2,20 +2,21 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test executable per tests/test_*.cpp, tests discovered by gtest.
 file(GLOB GAITKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-set(GAITKIT_TEST_ENV
-  "GAITKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "GAITKIT_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
-  "GAITKIT_BIN_DIR=${PROJECT_BINARY_DIR}/tools")
 foreach(src IN LISTS GAITKIT_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Locations compiled in (environment variables of the same names override them).
+  target_compile_definitions(${name} PRIVATE
+    GAITKIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GAITKIT_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    GAITKIT_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/tools")
   target_link_libraries(${name} PRIVATE gaitkit GTest::gtest GTest::gtest_main)
   add_dependencies(${name} ${GAITKIT_TOOL_TARGETS})
   if(name STREQUAL "test_react")  # __float128 reference solution (GCC's libquadmath)
     target_link_libraries(${name} PRIVATE quadmath)
   endif()
-  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${GAITKIT_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
 # The installed package works for a consumer: install into the build tree, then

@@ -38,20 +38,30 @@ TEST(GaitPlanCli, WritesCsvWithExactHeaderAndPlanJson) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), plan::kTrajectoryHeader);
   const auto doc = io::load_document((tmp / "plan.json").string(), "plan");
   EXPECT_EQ(doc.root["schema"], "gaitkit.plan/1");
-  EXPECT_EQ(doc.root["segments"].size(), 7u);
+  EXPECT_EQ(doc.root["segments"].size(), 9u);  // REST, (DS, SS) x 3, DS, REST
 }
 
 TEST(GaitPlanCli, ReadsStdinAndWritesStdout) {
   const auto r = test::run(gait_plan() + " - --dt 0.1", test::walk_json(4, "rest").dump());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind(plan::kTrajectoryHeader, 0), 0u);
-  EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 40);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 38);  // header + 3.7 s at 0.1 s
 }
 
 TEST(GaitPlanCli, ClosedStdoutIsNotACrash) {
-  const auto r = test::run("set -o pipefail; " + gait_plan() + " - --dt 0.0001 | head -n 2", test::walk_json(6, "rest").dump());
+  const auto r = test::run("bash -c 'set -o pipefail; " + gait_plan() + " - --dt 0.0001 | head -n 2'", test::walk_json(6, "rest").dump());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(GaitPlanCli, WritingToADeviceDoesNotReplaceIt) {
+  test::TempDir tmp;
+  test::write_file(tmp / "walk.json", test::walk_json(4, "rest").dump());
+  const auto r = test::run("mkfifo " + (tmp / "fifo").string() + " && (cat " + (tmp / "fifo").string() + " > " +
+                           (tmp / "got.csv").string() + " &) && " + gait_plan() + " " + (tmp / "walk.json").string() +
+                           " --dt 0.1 -o " + (tmp / "fifo").string() + " && sleep 0.2 && test -p " + (tmp / "fifo").string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_file(tmp / "got.csv").rfind(plan::kTrajectoryHeader, 0), 0u);
 }
 
 TEST(GaitPlanCli, HelpShowsAnExample) {
@@ -75,7 +85,7 @@ TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
          t.replace(t.find(key), key.size(), "\"com_height\":1e999");
          return t;
        }(),
-       "plan.json: /com_height: number is not finite"},
+       "plan.json: malformed JSON: number overflow parsing '1e999'"},
       {"NaN literal", [&] {
          std::string t = good.dump();
          const std::string key = "\"com_height\":0.8";
@@ -92,7 +102,7 @@ TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
       {"rest plan without rest timing", [&] { io::Json j = good; j["timing"].erase("rest_end"); return j.dump(); }(),
        "plan.json: /timing: missing required field \"rest_end\" (needed by a \"rest\" plan)"},
       {"com_z of the wrong length", [&] { io::Json j = good; j.erase("com_height"); j["com_z"] = {0.8, 0.8, 0.8}; return j.dump(); }(),
-       "plan.json: /com_z: expected 8 heights (one per segment boundary), got 3"},
+       "plan.json: /com_z: expected 10 heights (one per segment boundary), got 3"},
   };
   for (const auto& c : cases) {
     test::TempDir tmp;

@@ -135,3 +135,19 @@ TEST(SelectorE12, AlphaPutsTheFeedbackShareAtTheBound) {
   EXPECT_EQ(inside.alpha, 0);
   EXPECT_EQ(inside.side, 0);
 }
+
+TEST(FeedbackSampled, PlacesTheDiscreteEigenvaluesExactlyAndTendsToNine) {
+  const double w = 3.48;
+  const Poles p{-0.5, -w, -20.0};
+  for (double dt : {0.001, 0.005}) {
+    const auto k = sampled_gains_for_poles(p, w, dt);
+    const auto got = poles_for_sampled_gains(k, w, dt);
+    EXPECT_NEAR(got[0].real(), -20, 1e-8);
+    EXPECT_NEAR(got[1].real(), -w, 1e-8);
+    EXPECT_NEAR(got[2].real(), -0.5, 1e-8);
+  }
+  const auto kc = gains_for_poles(p, w), kd = sampled_gains_for_poles(p, w, 1e-6);
+  EXPECT_NEAR(kd.k1, kc.k1, 1e-4 * std::abs(kc.k1));
+  EXPECT_NEAR(kd.k2, kc.k2, 1e-4 * std::abs(kc.k2));
+  EXPECT_NEAR(kd.k3, kc.k3, 1e-4 * std::abs(kc.k3));
+}

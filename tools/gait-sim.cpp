@@ -31,7 +31,7 @@ struct Common {
   double imu_bias = 0, force_delay = 0, imu_delay = 0;
   std::string poles, strategy = "combined";
   bool limit = false;
-  std::optional<double> max_dev;
+  double max_dev = 0.25;
   int window = 3;
   std::uint64_t seed = 1;
 
@@ -45,7 +45,8 @@ struct Common {
     app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none"
                                                           : "combined (default), feedback, step or none");
     app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(CLI::NonNegativeNumber);
-    app->add_option("--max-deviation", max_dev, "bound on step modifications, m")->check(CLI::NonNegativeNumber);
+    app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: unbounded)")
+        ->check(CLI::NonNegativeNumber);
     app->add_option("--window", window, "free steps of the reactive window")->check(CLI::PositiveNumber);
     app->add_option("--fall-distance", fall, "COG deviation declared a fall, m")->check(CLI::PositiveNumber);
     app->add_option("--settle", settle, "simulated time after the plan, s")->check(CLI::NonNegativeNumber);
@@ -64,7 +65,7 @@ struct Common {
     c.limit_poles = limit;
     c.lpf_cutoff = lpf;
     c.lock = lock;
-    c.max_deviation = max_dev;
+    c.max_deviation = max_dev > 0 ? std::optional<double>(max_dev) : std::nullopt;
     c.window = window;
     c.fall_distance = fall;
     c.settle = settle;

@@ -16,10 +16,10 @@ static fs::path env_path(const char* name, const fs::path& fallback) {
   return v ? fs::path(v) : fallback;
 }
 
-fs::path source_dir() { return env_path("GAITKIT_SOURCE_DIR", fs::current_path()); }
-fs::path shared_dir() { return env_path("GAITKIT_SHARED_DIR", source_dir() / ".." / "shared"); }
+fs::path source_dir() { return env_path("GAITKIT_SOURCE_DIR", GAITKIT_TEST_SOURCE_DIR); }
+fs::path shared_dir() { return env_path("GAITKIT_SHARED_DIR", GAITKIT_TEST_SHARED_DIR); }
 bool have_shared() { return fs::is_directory(shared_dir() / "paper") || fs::is_directory(shared_dir() / "reference"); }
-fs::path tool(const std::string& name) { return env_path("GAITKIT_BIN_DIR", fs::current_path()) / name; }
+fs::path tool(const std::string& name) { return env_path("GAITKIT_BIN_DIR", GAITKIT_TEST_BIN_DIR) / name; }
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -42,4 +42,16 @@ inline double limit_zmp(double x0, double v0, double omega) { return x0 + v0 / o
 /// Exact discretisation of (6) in closed loop over dt: z(t+dt) = exp(A_cl dt) z(t).
 Eigen::Matrix3d closed_loop_transition(const FeedbackGains& k, double omega, double dt);
 
+/// Zero-order-hold discretisation of the open loop (6) over dt: z+ = Phi z + Gamma u.
+void open_loop_zoh(double omega, double dt, Eigen::Matrix3d& Phi, Eigen::Vector3d& Gamma);
+
+/// Gains of the sampled-data law (u computed every dt and held, as a controller runs):
+/// Ackermann's formula on the ZOH discretisation places the closed-loop eigenvalues of
+/// Phi + Gamma K exactly at e^{pole dt}, so the loop decays with the requested continuous
+/// poles; they tend to the gains (9) as dt -> 0 (differences O(pole dt)).
+FeedbackGains sampled_gains_for_poles(const Poles& poles, double omega, double dt);
+
+/// The continuous poles log(eig(Phi + Gamma K)) / dt realised by sampled-data gains.
+Poles poles_for_sampled_gains(const FeedbackGains& k, double omega, double dt);
+
 }  // namespace gaitkit::control

@@ -189,7 +189,7 @@ Document parse_document(std::string_view text, const std::string& source, std::s
   Document doc{source, {}};
   try {
     doc.root = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     std::string what = e.what();
     auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);

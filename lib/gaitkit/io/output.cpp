@@ -15,6 +15,15 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     file_ = stdout;
     return;
   }
+  // A device or a pipe (/dev/null, /dev/stdout, a FIFO) is written directly: renaming a
+  // temporary file over it would replace it.
+  struct stat st;
+  if (::stat(path_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    file_ = std::fopen(path_.c_str(), "wb");
+    if (!file_) throw InputError(path_ + ": cannot open output: " + std::strerror(errno));
+    direct_ = true;
+    return;
+  }
   tmp_path_ = path_ + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmp_path_.data());
   if (fd < 0) throw InputError(path_ + ": cannot create output file: " + std::strerror(errno));
@@ -29,6 +38,10 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
 OutputFile::~OutputFile() {
   if (is_stdout()) {
     if (!committed_) std::fflush(stdout);
+    return;
+  }
+  if (direct_) {
+    if (file_) std::fclose(file_);
     return;
   }
   if (file_) std::fclose(file_);
@@ -51,6 +64,11 @@ void OutputFile::commit() {
   }
   committed_ = true;
   if (is_stdout()) return;
+  if (direct_) {
+    std::fclose(file_);
+    file_ = nullptr;
+    return;
+  }
   ::fsync(::fileno(file_));
   std::fclose(file_);
   file_ = nullptr;

@@ -27,6 +27,7 @@ class OutputFile {
   std::string tmp_path_;
   std::FILE* file_ = nullptr;
   bool committed_ = false;
+  bool direct_ = false;  ///< not a regular file (a device, a FIFO): written in place
 };
 
 /// Convenience: writes the whole text atomically.

@@ -22,7 +22,10 @@ void write_preview_modification_csv(const plan::Footsteps& walk, const plan::Foo
   const auto ref_new = plan::reference_zmp_samples(changed, dt, n_prev + 1);
   const std::size_t total = std::size_t(std::floor(analytic.t_end() / dt + 1e-9)) + 1;
   const std::size_t k_switch = std::size_t(std::ceil(t / dt - 1e-9));
-  for (int a = 0; a < 2; ++a) ctl.set_state(a, Eigen::Vector3d(ref_old[a][0], 0, 0));
+  // Rest with a zero error sum is the controller's equilibrium only at the origin (the
+  // truncated preview gains do not sum to zero): run it relative to the first reference.
+  const std::array<double, 2> origin{ref_old[0][0], ref_old[1][0]};
+  for (int a = 0; a < 2; ++a) ctl.set_state(a, Eigen::Vector3d::Zero());
   std::size_t k = 0;
   plan::write_trajectory_csv(
       [&](plan::PlanState& s) {
@@ -32,12 +35,12 @@ void write_preview_modification_csv(const plan::Footsteps& walk, const plan::Foo
         s = analytic.at(std::min(double(k) * dt, analytic.t_end()));
         s.t = double(k) * dt;
         std::array<Eigen::Vector3d, 2> x{ctl.state(0), ctl.state(1)};
-        const auto zmp = ctl.step([&](int a, int j) { return ref[a][kk + std::size_t(j)]; });
+        const auto zmp = ctl.step([&](int a, int j) { return ref[a][kk + std::size_t(j)] - origin[a]; });
         for (int a = 0; a < 2; ++a) {
-          s.axis[a].x = x[a](0);
+          s.axis[a].x = x[a](0) + origin[a];
           s.axis[a].v = x[a](1);
           s.axis[a].a = x[a](2);
-          s.axis[a].p = zmp[a];
+          s.axis[a].p = zmp[a] + origin[a];
         }
         ++k;
         return true;

@@ -100,23 +100,23 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
 }
 
 PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
-                           const std::array<double, 2>& alpha, const std::array<Eigen::Vector2d, 2>& dis,
-                           const PushReactionOptions& opt) {
+                           const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt) {
   PushReaction r;
   r.t = t;
   const plan::PlanState ideal = plan.at(t);
   plan::ComState disturbed, undisturbed;
   for (int a = 0; a < 2; ++a) {
     undisturbed[a] = {ideal.axis[a].x, ideal.axis[a].v};
-    disturbed[a] = undisturbed[a] + alpha[a] * dis[a];  // x(T1) += alpha x_dis, xdot(T1) += alpha xdot_dis
+    disturbed[a] = undisturbed[a] + shift[a];  // x(T1) += alpha x_dis, xdot(T1) += alpha xdot_dis
   }
   r.walk = walk;
   r.deltas.assign(walk.steps.size(), Eigen::Vector2d::Zero());
-  r.stepped = alpha[0] != 0 || alpha[1] != 0;
+  const std::array<bool, 2> moves{shift[0].norm() != 0, shift[1].norm() != 0};
+  r.stepped = moves[0] || moves[1];
   if (r.stepped) {
     // Axes whose disturbance stays within the bounds go entirely to the feedback.
     PlacementOptions popt = opt.placement;
-    for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && alpha[a] != 0;
+    for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && moves[a];
     PlacementOptions unbounded = popt;
     unbounded.max_deviation.reset();
     unbounded.use_document_bounds = false;
@@ -161,13 +161,13 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
   const Eigen::Vector3d zmp(ideal.axis[0].p, ideal.axis[1].p, seg.spec.zmp_start.z());
   const Eigen::Vector2d p_dis = control::zmp_disturbance(push.point, zmp, push.force, opt.mass, plan.gravity());  // E11
   std::array<control::Selection, 2> sel;
-  std::array<double, 2> alpha{};
+  std::array<Eigen::Vector2d, 2> shift;
   for (int a = 0; a < 2; ++a) {
     const Eigen::Vector2d& d = push.disturbance[a];
     sel[a] = control::select(d(0), d(1), p_dis(a), seg.spec.omega, opt.support[a][0], opt.support[a][1]);  // E12
-    alpha[a] = sel[a].alpha;
+    shift[a] = sel[a].alpha * d;
   }
-  PushReaction r = reactive_step(walk, plan, t, alpha, push.disturbance, opt);
+  PushReaction r = reactive_step(walk, plan, t, shift, opt);
   r.p_dis = p_dis;
   r.selection = sel;
   return r;

@@ -60,12 +60,12 @@ struct PushReaction {
 plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
                            int n_free, std::vector<int>* window_steps);
 
-/// The reactive step alone: COG state at t = ideal + alpha[a] * dis[a] per axis; the window
-/// QP moves the free steps (locked ones stay), the walk is re-planned from that state.
-/// `previous` is the walk `plan` was made from. r.selection is left to the caller.
+/// The reactive step alone: COG state at t = ideal + shift[a] per axis ([x, xdot]; the
+/// paper: alpha x_dis, alpha xdot_dis); the window QP moves the free steps of the axes
+/// with a non-zero shift (locked steps stay), the walk is re-planned from that state.
+/// r.selection is left to the caller.
 PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
-                           const std::array<double, 2>& alpha, const std::array<Eigen::Vector2d, 2>& dis,
-                           const PushReactionOptions& opt);
+                           const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt);
 
 PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
                            const PushReactionOptions& opt);

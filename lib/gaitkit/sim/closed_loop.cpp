@@ -54,8 +54,10 @@ std::vector<int> contacts(const plan::Segment& seg, std::size_t index, std::size
 
 Polygon support_polygon(const robot::Robot& r, const plan::Footsteps& walk, const std::vector<int>& feet) {
   std::vector<Eigen::Vector2d> pts;
-  for (int k : feet)
-    for (const auto& v : sole_polygon(r, walk.steps[k]).vertices()) pts.push_back(v);
+  for (int k : feet) {
+    const Polygon sole = sole_polygon(r, walk.steps[k]);
+    for (const auto& v : sole.vertices()) pts.push_back(v);
+  }
   return Polygon::hull(pts);
 }
 
@@ -67,11 +69,12 @@ std::vector<double> landing_times(const plan::Plan& p, std::size_t n_steps) {
   return t;
 }
 
-// Exact step of x'' = w^2 (x - q) over dt with constant q.
-void lipm_step(double& x, double& v, double q, double w, double c, double s) {
-  const double e = x - q;
-  x = q + e * c + v / w * s;
-  v = e * w * s + v * c;
+// Exact step of x'' = w^2 (x - q(tau)) over dt with the ZMP ramp q(tau) = q + qdot tau
+// (the particular solution of a ramp is the ramp itself).
+void lipm_step(double& x, double& v, double q, double qdot, double w, double dt, double c, double s) {
+  const double e = x - q, f = v - qdot;
+  x = q + qdot * dt + e * c + f / w * s;
+  v = qdot + e * w * s + f * c;
 }
 
 }  // namespace
@@ -84,7 +87,6 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   if (!(robot.mass > 0)) throw InputError("robot: mass must be positive");
   plan::Footsteps walk = walk0;
   plan::Plan plan = plan::plan_analytic(walk);
-  const plan::Plan original = plan;
   // dt must divide the phases (the controller switches contacts on ticks)
   for (const auto& s : plan.segments()) {
     const double r = s.spec.duration / cfg.dt;
@@ -97,10 +99,11 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   SimResult res;
   res.poles = cfg.poles ? *cfg.poles : control::Poles{-0.5, -w_nominal, -20.0};
   // limit poles {0, -w, -inf} (10): applied as the ZMP law itself, p_dis = x0 + v0/w
-  const control::FeedbackGains K =
-      control::gains_for_poles(cfg.limit_poles ? control::Poles{-1e-3, -w_nominal, -1e3} : res.poles, w_nominal);  // (9), E1
+  // Sampled-data gains realising the poles exactly at this control period; (9) as dt -> 0.
+  const control::FeedbackGains K = control::sampled_gains_for_poles(
+      cfg.limit_poles ? control::Poles{-1e-3, -w_nominal, -1e3} : res.poles, w_nominal, cfg.dt);  // ERRATA E1
   if (cfg.limit_poles) res.poles = {0.0, -w_nominal, -INFINITY};
-  const bool use_feedback = cfg.strategy == Strategy::Combined || cfg.strategy == Strategy::Feedback;
+  const bool use_feedback = cfg.strategy != Strategy::None;
   const bool use_stepping = cfg.strategy == Strategy::Combined || cfg.strategy == Strategy::Step;
 
   // sensors
@@ -201,35 +204,58 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       ropt.locked.clear();
       for (std::size_t s = 0; s < walk.steps.size(); ++s)
         if (land[s] - t < cfg.lock) ropt.locked.push_back(int(s));
-      try {
-        const react::PushReaction r = react::reactive_step(walk, plan, t, {sel[0].alpha, sel[1].alpha}, dis, ropt);
-        walk = r.walk;
-        plan = r.trajectory;
+      std::array<Eigen::Vector2d, 2> shift;
+      for (int a = 0; a < 2; ++a)
+        shift[a] = cfg.shift_selector ? Eigen::Vector2d(sel[a].alpha * (dis[a](0) - p_F(a)), sel[a].alpha * dis[a](1))
+                                      : Eigen::Vector2d(sel[a].alpha * dis[a]);
+      // Beyond the reach (--max-deviation) the step takes the largest feasible share of
+      // the shift (bisection on its scale); the rest stays with the feedback.
+      std::optional<react::PushReaction> r;
+      auto attempt = [&](double scale) {
+        try {
+          r = react::reactive_step(walk, plan, t, {shift[0] * scale, shift[1] * scale}, ropt);
+          return true;
+        } catch (const NumericalError&) {
+          return false;
+        } catch (const InputError&) {
+          return false;
+        }
+      };
+      if (!attempt(1.0)) {
+        double lo = 0, hi = 1;
+        for (int it = 0; it < 8; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          if (attempt(mid)) lo = mid; else hi = mid;
+        }
+        r.reset();
+        if (lo > 0) attempt(lo);
+      }
+      last_replan = t;
+      if (r) {
+        walk = r->walk;
+        plan = r->trajectory;
         land = landing_times(plan, walk.steps.size());
-        last_replan = t;
         ++res.replans;
-      } catch (const NumericalError&) {
-        last_replan = t;  // too few free steps or infeasible: the feedback does what it can
-      } catch (const InputError&) {
-        last_replan = t;
       }
     }
     const plan::PlanState id2 = plan.at(tq);  // after a re-plan the ideal state moved
 
-    // --- feedback (6)-(9), ERRATA E1: z = p_cmd - p_ideal + p_F, u = k . [x_dis, xdot_dis, z]
-    std::array<double, 2> p_cmd{};
+    // --- feedback (6)-(9), ERRATA E1: z = p_cmd - p_ideal + p_F, u = k . [x_dis, xdot_dis, z].
+    // pdot_dis = u (5) is realised exactly: over the tick the ZMP command ramps from
+    // p_ideal + pd with slope pdot_ideal + u (sampled-data feedback with u held).
+    std::array<double, 2> p_cmd{}, u{};
     for (int a = 0; a < 2; ++a) {
       const double xd = x[a] - id2.axis[a].x, vd = v[a] - id2.axis[a].v;
       if (use_feedback && cfg.limit_poles) {
         pd[a] = control::limit_zmp(xd, vd, w) - p_F(a);  // (10), ERRATA E2
       } else if (use_feedback) {
-        const double z = pd[a] + p_F(a);
-        pd[a] += control::feedback_input(K, xd, vd, z) * cfg.dt;
+        u[a] = control::feedback_input(K, xd, vd, pd[a] + p_F(a));
       }
       p_cmd[a] = id2.axis[a].p + pd[a];
       tk.x_dis[a] = xd;
       tk.xdot_dis[a] = vd;
       tk.z_dis[a] = pd[a] + p_F(a);
+      pd[a] += u[a] * cfg.dt;
     }
     const Eigen::Vector2d p_sat = poly.project(Eigen::Vector2d(p_cmd[0], p_cmd[1]));
 
@@ -245,7 +271,6 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
         tk.target = {walk.steps[s].position.x(), walk.steps[s].position.y()};
         break;
       }
-    const plan::PlanState orig = original.at(tq);
     for (int a = 0; a < 2; ++a) {
       tk.ideal_x[a] = id2.axis[a].x;
       tk.ideal_v[a] = id2.axis[a].v;
@@ -261,7 +286,7 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       tk.alpha[a] = sel[a].alpha;
     }
     if (sink) sink(tk);
-    res.peak_zmp_deviation = std::max(res.peak_zmp_deviation, std::hypot(p_sat(0) - orig.axis[0].p, p_sat(1) - orig.axis[1].p));
+    res.peak_zmp_deviation = std::max(res.peak_zmp_deviation, std::hypot(p_sat(0) - id2.axis[0].p, p_sat(1) - id2.axis[1].p));
     const double cog_dev = std::hypot(x[0] - id2.axis[0].x, x[1] - id2.axis[1].x);
     res.peak_cog_deviation = std::max(res.peak_cog_deviation, cog_dev);
     res.ticks = k + 1;
@@ -282,11 +307,17 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       }
     }
 
-    // --- plant over [t, t + dt): exact with p and F held
+    // --- plant over [t, t + dt): exact, with F held and the ZMP following the ideal ZMP's
+    // slope from its current value (first-order hold; a held ZMP would lag a DS transfer by
+    // dt/2 and inject a disturbance of its own), held where it is saturated.
     const double c = std::cosh(w * cfg.dt), s = std::sinh(w * cfg.dt);
+    const plan::Segment& seg2 = plan.segments()[id2.segment];
     for (int a = 0; a < 2; ++a) {
       p_real[a] = p_sat(a);
-      lipm_step(x[a], v[a], p_real[a] - F(a) / (M * w * w), w, c, s);
+      const bool saturated = std::abs(p_sat(a) - p_cmd[a]) > 1e-12;
+      const double pdot =
+          saturated ? 0.0 : (t >= plan.t_end() ? 0.0 : seg2.axis[a].zmp().d1(tq - seg2.t_start)) + u[a];
+      lipm_step(x[a], v[a], p_real[a] - F(a) / (M * w * w), pdot, w, cfg.dt, c, s);
     }
   }
   res.final_walk = walk;

@@ -16,8 +16,9 @@
 //   about p_ideal, alpha (28) (ERRATA E12); when alpha != 0 (and stepping is allowed,
 //   the swing foot not locked) the walk is re-planned by the reactive step from the ideal
 //   state + alpha dis, after which the feedback keeps (1 - alpha) of the disturbance.
-// Strategies: combined (the paper), feedback (no stepping), step (no feedback; alpha = 1
-// whenever the selector is out of bounds), none (open loop: p_cmd = p_ideal).
+// Strategies: combined (the paper), feedback (no stepping), step (alpha = 1 whenever the
+// selector is out of bounds: the whole disturbance goes to the step; the feedback still
+// handles what stays within the bounds), none (open loop: p_cmd = p_ideal).
 // Fall: the COG deviates from the current plan by more than fall_distance, or after
 // the last landing the capture point x + xdot/w leaves the support polygon. Recovered:
 // no fall, and at the end (plan + settle time) the COG is at rest (|v| < 0.05 m/s)
@@ -57,11 +58,17 @@ struct SimConfig {
   double lpf_cutoff = 20.0;  ///< rad/s
   Strategy strategy = Strategy::Combined;
   double lock = 0.2;  ///< s before landing in which the swing foot cannot change
-  std::optional<double> max_deviation;
+  /// Bound on each step modification per axis (kinematic reach), m; empty: unbounded.
+  std::optional<double> max_deviation = 0.25;
   double fall_distance = 0.25;
   double settle = 1.0;
   int window = 3;
   double replan_period = 0.02;  ///< minimum time between two reactive re-plans, s
+  /// What the reactive step is handed (ERRATA E12): false, the paper's x(T1) += alpha x_dis,
+  /// xdot(T1) += alpha xdot_dis (a capture-point shift alpha (x_dis + xdot_dis/w), which
+  /// leaves the selector alpha p_dis off the bound, closed by later re-plans); true, the
+  /// shift alpha e (x(T1) += alpha (x_dis - p_dis)), which puts the selector exactly on it.
+  bool shift_selector = false;
   SensorSetup sensors;
 };
 
@@ -89,7 +96,7 @@ struct SimResult {
   bool recovered = false;
   std::optional<double> fall_time;
   std::string fall_reason;  ///< "" when none
-  double peak_zmp_deviation = 0;  ///< max |p - p_ideal of the original plan|, m
+  double peak_zmp_deviation = 0;  ///< max |p - p_ideal| (the current plan's ideal ZMP), m
   double peak_cog_deviation = 0;  ///< max |x - x_ideal|, m
   std::vector<StepDelta> modified_steps;
   int replans = 0;
