@@ -1,0 +1,95 @@
+// Reactive re-planning and closed-loop simulation benchmarks.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/preview.h"
+#include "gaitkit/react/placement.h"
+#include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/closed_loop.h"
+
+using namespace gaitkit;
+
+namespace {
+
+io::Json walk_json(int n, const char* phase) {
+  io::Json steps = io::Json::array();
+  for (int i = 0; i < n; ++i) {
+    const bool rest = std::string(phase) == "rest";
+    const double x = rest ? 0.2 * std::max(0, i - 1) : 0.2 * i;
+    steps.push_back({{"side", i % 2 ? "right" : "left"}, {"position", {x, i % 2 ? -0.09 : 0.09, 0.0}}});
+  }
+  if (std::string(phase) == "rest") steps.back()["position"][0] = steps[n - 2]["position"][0];
+  io::Json j = {{"schema", "gaitkit.footsteps/1"}, {"gravity", 9.81}, {"com_height", 0.81},
+                {"timing", {{"single_support", 0.7}, {"double_support", 0.1}, {"rest_start", 1.0}, {"rest_end", 1.0}}},
+                {"start", {{"phase", phase}}}, {"steps", steps}};
+  if (std::string(phase) == "single") j["start"]["com"] = {{"x", {0.0, 0.35}}, {"y", {0.03, -0.1}}};
+  return j;
+}
+
+plan::Footsteps footsteps(const io::Json& j) {
+  return plan::footsteps_from_document(io::parse_document(j.dump(), "bench.json", "footsteps"));
+}
+
+}  // namespace
+
+// One re-plan of 3 free steps (SS + 3 steps, 3.1 s window): layout, chain (14) and the
+// QP (21) for x and y.
+static void BM_Replan3Steps(benchmark::State& state) {
+  plan::Footsteps f = footsteps(walk_json(4, "single"));
+  if (state.range(0)) f.document = io::Json::object();  // without the source document to carry along
+  react::PlacementOptions opt;
+  for (auto _ : state) {
+    auto p = react::place_footsteps(f, opt);
+    benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
+  }
+}
+BENCHMARK(BM_Replan3Steps)->Arg(0)->Arg(1);
+
+// The preview-control equivalent of that re-plan: running the preview controller over the
+// same 3.1 s window at 5 ms (gains precomputed, as a controller would have them).
+static void BM_Replan3StepsPreview(benchmark::State& state) {
+  const plan::Footsteps f = footsteps(walk_json(6, "rest"));
+  plan::PreviewParams prm;
+  prm.com_height = 0.81;
+  const plan::PreviewGains gains = plan::preview_gains(prm);
+  const int n = int(std::llround(3.1 / prm.dt));
+  const auto ref = plan::reference_zmp_samples(f, prm.dt, std::size_t(gains.gp.size()) + 1);
+  for (auto _ : state) {
+    plan::PreviewController ctl(prm, gains);
+    for (int k = 0; k < n; ++k) {
+      auto z = ctl.step([&](int a, int j) { return ref[a][std::size_t(k + j)]; });
+      benchmark::DoNotOptimize(z);
+    }
+  }
+}
+BENCHMARK(BM_Replan3StepsPreview)->Unit(benchmark::kMicrosecond);
+
+// 10 s closed loop at 1 kHz: a 10-step walk (8.5 s) + 1.5 s settling, a 30 N s push in the
+// single support of step 3 handled by the combined strategy (re-plans included), no log.
+static void BM_Sim10s(benchmark::State& state) {
+  const plan::Footsteps f = footsteps(walk_json(10, "rest"));
+  robot::Robot r;
+  r.name = "bench";
+  r.mass = 58;
+  r.com_height = 0.81;
+  r.omega = std::sqrt(9.81 / 0.81);
+  for (auto& ft : r.feet) {
+    ft.length = 0.24;
+    ft.width = 0.14;
+    ft.ankle = {0, 0, 0.105};
+    robot::complete_foot(ft, false);
+  }
+  sim::SimConfig cfg;
+  cfg.settle = 1.5;  // plan 8.5 s + 1.5 s
+  const auto push = sim::SimPush::with_impulse(state.range(0), 1.0 + 0.1 + 3 * 0.8 + 0.05, 0.1, 0.0, sim::Profile::Rectangle);
+  std::size_t ticks = 0;
+  for (auto _ : state) {
+    auto res = sim::simulate(f, r, state.range(0) > 0 ? std::optional<sim::SimPush>(push) : std::nullopt, cfg);
+    ticks = res.ticks;
+    benchmark::DoNotOptimize(res.peak_zmp_deviation);
+  }
+  state.counters["ticks"] = double(ticks);
+}
+BENCHMARK(BM_Sim10s)->Arg(0)->Arg(30)->Unit(benchmark::kMillisecond);
