@@ -85,7 +85,11 @@ INSTANTIATE_TEST_SUITE_P(All, RandomPlans,
                          ::testing::Values(RandomCase{1, "rest", false}, RandomCase{2, "rest", true},
                                            RandomCase{3, "rest", true}, RandomCase{4, "single", false},
                                            RandomCase{5, "single", true}, RandomCase{6, "double", false},
-                                           RandomCase{7, "double", true}, RandomCase{8, "rest", false}));
+                                           RandomCase{7, "double", true}, RandomCase{8, "rest", false}),
+                         [](const auto& info) {
+                           return std::string(info.param.phase) + "_seed" + std::to_string(info.param.seed) +
+                                  (info.param.vary_height ? "_com_z" : "_height");
+                         });
 
 TEST(RestPlan, StartsAndEndsAtRest) {
   for (unsigned seed : {11u, 12u, 13u}) {

@@ -95,7 +95,10 @@ TEST_P(PlacementCase, KktDenseSolveAndForwardSimulation) {
 
 INSTANTIATE_TEST_SUITE_P(All, PlacementCase,
                          ::testing::Combine(::testing::Values("single", "double"),
-                                            ::testing::Values(react::Terminal::Foot, react::Terminal::Zmp)));
+                                            ::testing::Values(react::Terminal::Foot, react::Terminal::Zmp)),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param)) + "_" + react::to_string(std::get<1>(info.param));
+                         });
 
 // ERRATA E7: the terminal condition must be folded into the constraint; freezing
 // x(T_{m+1}) at the reference last foot misses it by about a centimetre.
