@@ -101,6 +101,21 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
                            const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt) {
+  PushReaction r = reactive_walk(walk, plan, t, shift, opt);
+  replan_trajectory(r, walk, plan, shift);
+  return r;
+}
+
+void replan_trajectory(PushReaction& r, const plan::Footsteps& walk, const plan::Plan& plan,
+                       const std::array<Eigen::Vector2d, 2>& shift) {
+  const plan::PlanState ideal = plan.at(r.t);
+  plan::ComState disturbed;
+  for (int a = 0; a < 2; ++a) disturbed[a] = Eigen::Vector2d(ideal.axis[a].x, ideal.axis[a].v) + shift[a];
+  r.trajectory = splice(plan, r.t, replan_from(r.walk, walk, plan, r.t, disturbed));
+}
+
+PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                           const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt) {
   PushReaction r;
   r.t = t;
   const plan::PlanState ideal = plan.at(t);
@@ -148,7 +163,6 @@ PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, 
     r.placement = moved;
     r.window = win;
   }
-  r.trajectory = splice(plan, t, replan_from(r.walk, walk, plan, t, disturbed));
   return r;
 }
 

@@ -67,6 +67,14 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
 PushReaction reactive_step(const plan::Footsteps& walk, const plan::Plan& plan, double t,
                            const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt);
 
+/// The footstep part of reactive_step only (r.trajectory left empty): cheap, for searches
+/// over the shift; finish with replan_trajectory.
+PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                           const std::array<Eigen::Vector2d, 2>& shift, const PushReactionOptions& opt);
+/// Fills r.trajectory: the walk re-planned from the shifted state at r.t, spliced onto `plan`.
+void replan_trajectory(PushReaction& r, const plan::Footsteps& walk, const plan::Plan& plan,
+                       const std::array<Eigen::Vector2d, 2>& shift);
+
 PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
                            const PushReactionOptions& opt);
 

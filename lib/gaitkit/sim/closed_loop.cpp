@@ -130,6 +130,9 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   const double t_final = plan.t_end() + cfg.settle;
   const std::size_t n_ticks = std::size_t(std::llround(t_final / cfg.dt)) + 1;
   double last_replan = -INFINITY;
+  std::vector<int> feet;
+  Polygon poly;
+  std::size_t poly_segment = std::size_t(-1), poly_version = 0, plan_version = 1;
   Tick tk;
   for (std::size_t k = 0; k < n_ticks; ++k) {
     const double t = double(k) * cfg.dt;
@@ -137,8 +140,13 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
     const plan::PlanState ideal = plan.at(tq);
     const plan::Segment& seg = plan.segments()[ideal.segment];
     const double w = seg.spec.omega;
-    const std::vector<int> feet = contacts(seg, ideal.segment, plan.segments().size(), walk.steps.size());
-    const Polygon poly = support_polygon(robot, walk, feet);
+    // the support polygon changes only with the segment or a re-plan
+    if (ideal.segment != poly_segment || plan_version != poly_version) {
+      feet = contacts(seg, ideal.segment, plan.segments().size(), walk.steps.size());
+      poly = support_polygon(robot, walk, feet);
+      poly_segment = ideal.segment;
+      poly_version = plan_version;
+    }
     const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
 
     // --- sensors (state at t, ZMP applied over the last period)
@@ -211,9 +219,12 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       // Beyond the reach (--max-deviation) the step takes the largest feasible share of
       // the shift (bisection on its scale); the rest stays with the feedback.
       std::optional<react::PushReaction> r;
+      double scale_used = 0;
       auto attempt = [&](double scale) {
         try {
-          r = react::reactive_step(walk, plan, t, {shift[0] * scale, shift[1] * scale}, ropt);
+          r = react::reactive_walk(walk, plan, t, {shift[0] * scale, shift[1] * scale}, ropt);
+          r->t = t;
+          scale_used = scale;
           return true;
         } catch (const NumericalError&) {
           return false;
@@ -232,8 +243,18 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       }
       last_replan = t;
       if (r) {
+        try {
+          react::replan_trajectory(*r, walk, plan, {shift[0] * scale_used, shift[1] * scale_used});
+        } catch (const InputError&) {
+          r.reset();
+        } catch (const NumericalError&) {
+          r.reset();
+        }
+      }
+      if (r) {
         walk = r->walk;
         plan = r->trajectory;
+        ++plan_version;
         land = landing_times(plan, walk.steps.size());
         ++res.replans;
       }
