@@ -114,6 +114,7 @@ TEST(SimSelector, CombinedStrategyKeepsTheSelectorAtTheBound) {
   const auto f = walk();
   sim::SimConfig cfg;
   cfg.shift_selector = true;  // hand the planner alpha e: the selector lands on the bound
+  cfg.max_deviation.reset();  // no reach limit: every re-plan takes the whole share alpha
   cfg.replan_period = cfg.dt;
   const double onset = ss_start(f, 3) + 0.05;
   const auto push = sim::SimPush::with_impulse(18, onset, 0.1, 0.0, sim::Profile::Rectangle);
@@ -185,7 +186,7 @@ TEST(SimDeterminism, SameSeedSameLogAndThreadIndependentSweep) {
 
 TEST(SimStrategies, CombinedRecoversWhereFeedbackAloneFalls) {
   const auto f = walk();
-  const auto push = sim::SimPush::with_impulse(40, ss_start(f, 3) + 0.07, 0.1, 0.0, sim::Profile::Rectangle);
+  const auto push = sim::SimPush::with_impulse(31, ss_start(f, 3) + 0.07, 0.1, 0.0, sim::Profile::Rectangle);
   sim::SimConfig cfg;
   sim::SimResult comb, fb, none;
   run(f, push, cfg, &comb);

@@ -24,6 +24,17 @@ Poly zmp_cubic(double p0, double v0, double p1, double v1, double T) {
   return p;
 }
 
+Poly shifted(const Poly& p, double t0) {
+  // c_k = p^(k)(t0) / k!
+  Poly q;
+  q.c[0] = p(t0);
+  q.c[1] = p.d1(t0);
+  q.c[2] = p.d2(t0) / 2;
+  q.c[3] = (6 * p.c[3] + 24 * p.c[4] * t0) / 6;
+  q.c[4] = p.c[4];
+  return q;
+}
+
 Poly quartic_bump(double T) {
   // tau^2 (T - tau)^2 = T^2 tau^2 - 2 T tau^3 + tau^4
   Poly p;

@@ -24,6 +24,9 @@ struct Poly {
 /// (p0, v0) at tau = 0 to (p1, v1) at tau = T.
 Poly zmp_cubic(double p0, double v0, double p1, double v1, double T);
 
+/// The same polynomial in the local time s = tau - tau0: q(s) = p(tau0 + s) (Taylor shift).
+Poly shifted(const Poly& p, double tau0);
+
 /// tau^2 (T - tau)^2: the quartic that vanishes with zero slope at both ends; adding a
 /// multiple of it to a ZMP keeps its boundary values and velocities (reference [9]).
 Poly quartic_bump(double T);

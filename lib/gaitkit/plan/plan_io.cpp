@@ -1,6 +1,7 @@
 #include "gaitkit/plan/plan_io.h"
 
 #include <cmath>
+#include <limits>
 
 #include "gaitkit/io/csv.h"
 #include "gaitkit/plan/sampler.h"
@@ -56,7 +57,13 @@ Plan plan_from_document(const io::Document& doc) {
     if (!(s.spec.duration > 0)) js["duration"].fail("expected a positive duration");
     const std::string ph = js["phase"].string();
     s.spec.phase = ph == "SS" ? Phase::SS : ph == "DS" ? Phase::DS : Phase::Rest;
-    s.spec.step = js["step"].is_null() ? -1 : int(js["step"].number());
+    if (js["step"].is_null()) {
+      s.spec.step = -1;
+    } else {  // the schema says a non-negative integer; it must also fit the int it is read into
+      const double k = js["step"].number();
+      if (!(k >= 0 && k <= std::numeric_limits<int>::max())) js["step"].fail("expected a step index (0 to 2147483647)");
+      s.spec.step = int(k);
+    }
     s.spec.height = js["height"].number();
     s.spec.omega = js["omega"].number();
     if (!(s.spec.omega > 0)) js["omega"].fail("expected a positive number");

@@ -141,10 +141,23 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
     // locked steps may not move from there.
     plan::Footsteps win = base.result;
     win.start_com = disturbed;
+    // Bounds as window bounds: a walk step ends at walk + (moved - base), so |final - ref| <= d
+    // is moved in [ref - d - walk + base, ref + d - walk + base]; locked steps stay at base.
+    const std::optional<double> reach = popt.max_deviation;
+    popt.max_deviation.reset();
     for (std::size_t i = 0; i < r.window_steps.size(); ++i) {
       plan::Step& st = win.steps[i];
-      if (std::find(opt.locked.begin(), opt.locked.end(), r.window_steps[i]) == opt.locked.end()) continue;
-      for (int a = 0; a < 2; ++a) st.bounds[a] = std::array<double, 2>{st.position(a), st.position(a)};
+      const int ws = r.window_steps[i];
+      const bool locked = std::find(opt.locked.begin(), opt.locked.end(), ws) != opt.locked.end();
+      for (int a = 0; a < 2; ++a) {
+        if (locked) {
+          st.bounds[a] = std::array<double, 2>{st.position(a), st.position(a)};
+        } else if (reach) {
+          const double ref = std::size_t(ws) < opt.reach_reference.size() ? opt.reach_reference[ws](a) : walk.steps[ws].position(a);
+          const double off = st.position(a) - walk.steps[ws].position(a);
+          st.bounds[a] = std::array<double, 2>{ref - *reach + off, ref + *reach + off};
+        }
+      }
     }
     win.document = footsteps_to_json(win);
     popt.use_document_bounds = true;

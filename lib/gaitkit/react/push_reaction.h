@@ -41,6 +41,10 @@ struct PushReactionOptions {
   double mass = 0;                                   ///< kg
   std::array<std::array<double, 2>, 2> support{};   ///< [lower, upper] per axis, rel. to the ZMP
   std::vector<int> locked;  ///< walk steps that must not move (e.g. the swing foot just before landing)
+  /// With placement.max_deviation: the deviation is bounded about these positions (the walk
+  /// before any reaction), so repeated reactions cannot add up beyond the reach; empty:
+  /// about the walk being modified.
+  std::vector<Eigen::Vector2d> reach_reference;
 };
 
 struct PushReaction {

@@ -72,6 +72,10 @@ JointValues joint_values(const Model& model, const Posture& posture) {
       if (given[j])
         posture_fail(posture, jt.name,
                      format_number(q[j]) + " is outside the limits " + limits_text(jt) + " of joint '" + jt.name + "'");
+      // Not given and not a mimic: the default 0 is outside the limits.
+      if (!jt.mimic)
+        posture_fail(posture, jt.name,
+                     "joint '" + jt.name + "' is not given (default 0), which is outside its limits " + limits_text(jt));
       // A mimic joint pushed out of its limits by its master: name the master's value.
       throw InputError(posture.source + ": joint '" + jt.name + "' (mimic of '" + jt.mimic->joint + "') would be at " +
                        format_number(q[j]) + ", outside its limits " + limits_text(jt));

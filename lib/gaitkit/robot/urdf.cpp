@@ -64,6 +64,47 @@ JointType joint_type(int t, const std::string& source, const std::string& name) 
   }
 }
 
+// Offset of the first byte of `s` that is not part of well-formed UTF-8, or npos. Names
+// end up in gaitkit.robot/1 documents, which must be UTF-8 (nlohmann::json refuses to
+// write anything else); tinyxml passes any bytes through.
+std::size_t invalid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;              // continuation bytes
+    unsigned lo = 0x80, hi = 0xBF;  // allowed range of the first continuation byte
+    if (c < 0x80) {
+      n = 0;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {  // no overlong forms, no surrogates
+      n = 2;
+      lo = c == 0xE0 ? 0xA0 : 0x80;
+      hi = c == 0xED ? 0x9F : 0xBF;
+    } else if (c >= 0xF0 && c <= 0xF4) {  // no overlong forms, nothing above U+10FFFF
+      n = 3;
+      lo = c == 0xF0 ? 0x90 : 0x80;
+      hi = c == 0xF4 ? 0x8F : 0xBF;
+    } else {
+      return i;
+    }
+    if (i + n >= s.size()) return i;  // truncated sequence
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
+void require_utf8(const std::string& name, const std::string& what, const std::string& source) {
+  const std::size_t bad = invalid_utf8(name);
+  if (bad != std::string_view::npos)
+    throw InputError(source + ": malformed URDF: " + what + " is not valid UTF-8 (byte " + std::to_string(bad) +
+                     " of the name)");
+}
+
 std::string join(const std::vector<std::string>& parts) {
   std::string s;
   for (const auto& p : parts) s += (s.empty() ? "" : "; ") + p;
@@ -90,7 +131,9 @@ Model parse_urdf(std::string_view xml, const std::string& source) {
   Model m;
   m.name = parsed->getName();
   m.source = source;
+  require_utf8(m.name, "the robot name", source);
   for (const auto& [name, l] : parsed->links_) {
+    require_utf8(name, "a link name", source);
     Link link;
     link.name = name;
     if (l->inertial) {
@@ -110,6 +153,7 @@ Model parse_urdf(std::string_view xml, const std::string& source) {
     m.links.push_back(std::move(link));
   }
   for (const auto& [name, j] : parsed->joints_) {
+    require_utf8(name, "a joint name", source);
     Joint joint;
     joint.name = name;
     joint.type = joint_type(j->type, source, name);

@@ -6,6 +6,7 @@
 
 #include "gaitkit/control/disturbance.h"
 #include "gaitkit/control/estimator.h"
+#include "gaitkit/lipm/segment.h"
 #include "gaitkit/io/error.h"
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/robot/robot_json.h"
@@ -69,14 +70,6 @@ std::vector<double> landing_times(const plan::Plan& p, std::size_t n_steps) {
   return t;
 }
 
-// Exact step of x'' = w^2 (x - q(tau)) over dt with the ZMP ramp q(tau) = q + qdot tau
-// (the particular solution of a ramp is the ramp itself).
-void lipm_step(double& x, double& v, double q, double qdot, double w, double dt, double c, double s) {
-  const double e = x - q, f = v - qdot;
-  x = q + qdot * dt + e * c + f / w * s;
-  v = qdot + e * w * s + f * c;
-}
-
 }  // namespace
 
 SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, const std::optional<SimPush>& push,
@@ -120,6 +113,7 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   ropt.window = cfg.window;
   ropt.mass = M;
   ropt.placement.max_deviation = cfg.max_deviation;
+  for (const auto& st : walk0.steps) ropt.reach_reference.push_back(st.position.head<2>());
 
   std::array<double, 2> x{}, v{}, pd{}, p_real{};
   {
@@ -328,17 +322,27 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       }
     }
 
-    // --- plant over [t, t + dt): exact, with F held and the ZMP following the ideal ZMP's
-    // slope from its current value (first-order hold; a held ZMP would lag a DS transfer by
-    // dt/2 and inject a disturbance of its own), held where it is saturated.
-    const double c = std::cosh(w * cfg.dt), s = std::sinh(w * cfg.dt);
-    const plan::Segment& seg2 = plan.segments()[id2.segment];
+    // --- plant over [t, t + dt): exact. Unsaturated, the ZMP is the ideal ZMP polynomial
+    // plus the feedback offset ramping with u (5); saturated, it is held. F_ext is held, i.e.
+    // a constant shift -F/(M w^2) of the effective ZMP.
+    // the segment the tick lies in (by its midpoint: t = k dt may fall a rounding error short
+    // of a boundary, and a cubic extrapolated over a tick is off by ~a3 dt^3)
+    const plan::Segment& seg2 = plan.segments()[plan.segment_at(std::min(t + 0.5 * cfg.dt, plan.t_end()))];
     for (int a = 0; a < 2; ++a) {
       p_real[a] = p_sat(a);
+      lipm::Poly zp;
       const bool saturated = std::abs(p_sat(a) - p_cmd[a]) > 1e-12;
-      const double pdot =
-          saturated ? 0.0 : (t >= plan.t_end() ? 0.0 : seg2.axis[a].zmp().d1(tq - seg2.t_start)) + u[a];
-      lipm_step(x[a], v[a], p_real[a] - F(a) / (M * w * w), pdot, w, cfg.dt, c, s);
+      if (!saturated && t < plan.t_end()) {
+        zp = lipm::shifted(seg2.axis[a].zmp(), tq - seg2.t_start);
+        zp.c[0] += pd[a] - u[a] * cfg.dt;  // pd was already advanced by u dt
+        zp.c[1] += u[a];
+      } else {
+        zp.c[0] = p_sat(a);
+      }
+      zp.c[0] -= F(a) / (M * w * w);
+      const lipm::AxisState e = lipm::AxisSegment::from_initial_state(zp, w, cfg.dt, x[a], v[a]).at(cfg.dt);
+      x[a] = e.x;
+      v[a] = e.v;
     }
   }
   res.final_walk = walk;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "gaitkit/io/error.h"
@@ -61,7 +62,10 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
   if (onset.has("time")) {
     p.onset = onset["time"].number();
   } else {
-    const int step = int(onset["step"].number());
+    const double k = onset["step"].number();  // a non-negative integer (schema) that must fit an int
+    if (!(k >= 0 && k <= std::numeric_limits<int>::max()))
+      onset["step"].fail("expected a step index (0 to 2147483647)");
+    const int step = int(k);
     const double frac = onset.number_or("fraction", 0.0);
     bool found = false;
     for (const auto& s : plan.segments())
