@@ -1,0 +1,621 @@
+// gait-fit: identification of the estimator cut-off and the feedback poles from push
+// logs (lib/gaitkit/fit). The logs are made by the simulator (sim::simulate) with known
+// parameters and realistic sensor noise (3 N on the forces, 0.05 m/s^2 on the IMU).
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <sstream>
+
+#include "gaitkit/fit/fit_json.h"
+#include "gaitkit/fit/log.h"
+#include "gaitkit/fit/problems.h"
+#include "gaitkit/fit/residuals.h"
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/footsteps.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/closed_loop.h"
+#include "support/test_support.h"
+
+using namespace gaitkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+using cd = std::complex<double>;
+
+struct Truth {
+  const char* name;
+  double g;
+  std::vector<cd> poles;  // sorted by real part, then imaginary part
+};
+
+const robot::Robot& test_robot() {
+  static const robot::Robot r = robot::load_robot((test::source_dir() / "data/robots/robot.json").string());
+  return r;
+}
+
+/// A short rest walk (4.5 s with the settle time): 3 steps of 0.2 m.
+plan::Footsteps short_walk() {
+  const std::string js = R"({"schema":"gaitkit.footsteps/1","gravity":9.81,"com_height":0.8,
+    "timing":{"single_support":0.7,"double_support":0.1,"rest_start":0.5,"rest_end":0.5},
+    "start":{"phase":"rest"},"steps":[
+      {"side":"left","position":[0.0,0.095,0.0]},{"side":"right","position":[0.0,-0.095,0.0]},
+      {"side":"left","position":[0.2,0.095,0.0]},{"side":"right","position":[0.4,-0.095,0.0]},
+      {"side":"left","position":[0.4,0.095,0.0]}]})";
+  return plan::footsteps_from_document(io::parse_document(js, "short.json", "footsteps"));
+}
+
+plan::Footsteps straight_walk() { return plan::load_footsteps((test::source_dir() / "data/plans/straight.json").string()); }
+
+struct SimLog {
+  std::vector<sim::Tick> ticks;
+  fit::Log log;
+  sim::SimResult result;
+};
+
+struct SimSpec {
+  double g = 20;
+  std::vector<cd> poles;
+  double magnitude = 60, direction_deg = 30;  // push; magnitude 0: none
+  int step = 2;
+  double force_noise = 3, imu_noise = 0.05, torque_noise = 0;
+  std::uint64_t seed = 1;
+  bool long_walk = false;
+};
+
+SimLog simulate(const SimSpec& s) {
+  const plan::Footsteps walk = s.long_walk ? straight_walk() : short_walk();
+  sim::SimConfig cfg;
+  cfg.strategy = sim::Strategy::Feedback;
+  cfg.lpf_cutoff = s.g;
+  if (!s.poles.empty()) cfg.poles = control::Poles{s.poles[0], s.poles[1], s.poles[2]};
+  cfg.sensors.force = {s.force_noise, 0, 0};
+  cfg.sensors.torque = {s.torque_noise, 0, 0};
+  cfg.sensors.imu = {s.imu_noise, 0, 0};
+  cfg.sensors.seed = s.seed;
+  std::optional<sim::SimPush> push;
+  if (s.magnitude > 0) {
+    std::ostringstream js;
+    js << R"({"schema":"gaitkit.push/1","onset":{"step":)" << s.step << R"(,"fraction":0.1},"duration":0.1,)"
+       << R"("profile":"rectangle","magnitude":)" << s.magnitude << R"(,"direction_deg":)" << s.direction_deg
+       << R"(,"height":0.8})";
+    push = sim::sim_push_from_document(io::parse_document(js.str(), "push.json", "push"), "push.json",
+                                       plan::plan_analytic(walk));
+  }
+  SimLog out;
+  out.result = sim::simulate(walk, test_robot(), push, cfg, [&](const sim::Tick& t) { out.ticks.push_back(t); });
+  out.log = fit::log_from_ticks(out.ticks, test_robot(), walk, "sim");
+  return out;
+}
+
+const double kOmega = std::sqrt(9.81 / 0.8);
+
+std::vector<Truth> truths() {
+  return {{"default", 20.0, {-20.0, -kOmega, -0.5}},
+          {"slow-filter", 8.0, {-12.0, -6.0, -1.0}},
+          {"complex-pair", 50.0, {-15.0, cd(-2.0, -1.5), cd(-2.0, 1.5)}}};
+}
+
+std::vector<cd> fitted_poles(const fit::FitResult& r) {
+  std::vector<cd> p;
+  for (const auto& q : r.poles) p.push_back({q.re, q.im});
+  return p;
+}
+
+double rel_err(cd got, cd want) { return std::abs(got - want) / std::abs(want); }
+
+fit::FitOptions quiet_options() { return fit::FitOptions{}; }
+
+/// The last tick before the push where the realised ZMP differs from the command
+/// (saturated by the support polygon): the measured-ZMP fits start after it.
+double last_saturation_before(const std::vector<sim::Tick>& ticks, double t_push) {
+  double last = 0;
+  for (const auto& t : ticks)
+    if (t.t < t_push && std::hypot(t.p[0] - t.p_cmd[0], t.p[1] - t.p_cmd[1]) > 1e-12) last = t.t;
+  return last;
+}
+
+double push_onset(const std::vector<sim::Tick>& ticks) {
+  for (const auto& t : ticks)
+    if (t.push.norm() > 0) return t.t;
+  return INFINITY;
+}
+
+bool saturated_after(const std::vector<sim::Tick>& ticks, double t0) {
+  for (const auto& t : ticks)
+    if (t.t >= t0 && std::hypot(t.p[0] - t.p_cmd[0], t.p[1] - t.p_cmd[1]) > 1e-12) return true;
+  return false;
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------------------
+// Recovery of known parameters from noisy logs, three truths, all three problems
+// --------------------------------------------------------------------------------------
+
+class FitTruth : public ::testing::TestWithParam<int> {};
+
+TEST_P(FitTruth, RecoversCutoffAndPoles) {
+  const Truth tr = truths()[std::size_t(GetParam())];
+  SimSpec spec;
+  spec.g = tr.g;
+  spec.poles = tr.poles;
+  const SimLog s = simulate(spec);
+  ASSERT_FALSE(s.result.fall_time) << "the pushed robot fell: not a useful log";
+  const std::vector<fit::Log> logs{s.log};
+
+  const fit::FitResult lpf = fit::fit(fit::ProblemKind::Lpf, logs, quiet_options());
+  ASSERT_TRUE(lpf.converged) << lpf.message;
+  ASSERT_TRUE(lpf.lpf_cutoff);
+  EXPECT_TRUE(lpf.parameters[0].identifiable);
+  EXPECT_LE(std::abs(*lpf.lpf_cutoff / tr.g - 1), 0.02);
+  std::printf("[%s] lpf:   g_LPF %.9g (true %g) std %.3g\n", tr.name, *lpf.lpf_cutoff, tr.g, *lpf.lpf_cutoff_std);
+
+  const fit::FitResult poles = fit::fit(fit::ProblemKind::Poles, logs, quiet_options());
+  ASSERT_TRUE(poles.converged) << poles.message;
+  EXPECT_TRUE(poles.poles_identifiable);
+  EXPECT_EQ(poles.shape, tr.poles[1].imag() != 0 ? fit::PoleShape::Complex : fit::PoleShape::Real);
+  const auto pp = fitted_poles(poles);
+  ASSERT_EQ(pp.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(rel_err(pp[std::size_t(i)], tr.poles[std::size_t(i)]), 0.05) << "pole " << i;
+    std::printf("[%s] poles: pole%d (%.9g, %.9g) (true (%g, %g)) std %.3g\n", tr.name, i + 1, pp[std::size_t(i)].real(),
+                pp[std::size_t(i)].imag(), tr.poles[std::size_t(i)].real(), tr.poles[std::size_t(i)].imag(),
+                poles.poles[std::size_t(i)].std_re);
+  }
+
+  const fit::FitResult joint = fit::fit(fit::ProblemKind::Joint, logs, quiet_options());
+  ASSERT_TRUE(joint.converged) << joint.message;
+  EXPECT_EQ(joint.joint_mode, "replay");
+  ASSERT_TRUE(joint.lpf_cutoff);
+  EXPECT_LE(std::abs(*joint.lpf_cutoff / tr.g - 1), 0.02);
+  EXPECT_TRUE(joint.poles_identifiable);
+  const auto jp = fitted_poles(joint);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(rel_err(jp[std::size_t(i)], tr.poles[std::size_t(i)]), 0.05) << "pole " << i;
+  std::printf("[%s] joint: g_LPF %.9g, poles (%.6g,%.6g) (%.6g,%.6g) (%.6g,%.6g)\n", tr.name, *joint.lpf_cutoff,
+              jp[0].real(), jp[0].imag(), jp[1].real(), jp[1].imag(), jp[2].real(), jp[2].imag());
+  // the output document validates against its schema
+  const io::Json doc = fit::fit_to_json(joint, quiet_options());
+  EXPECT_NO_THROW(io::parse_document(doc.dump(), "fit.json", "fit"));
+}
+
+INSTANTIATE_TEST_SUITE_P(ThreeTruths, FitTruth, ::testing::Values(0, 1, 2));
+
+// --------------------------------------------------------------------------------------
+// Where the noise does reach the estimate: the joint fit against the measured ZMP (from
+// the ankle wrenches). The reported standard deviations must match the actual errors
+// over repeated noise seeds.
+// --------------------------------------------------------------------------------------
+
+TEST(FitNoise, StdConsistentWithErrorsOverSeeds) {
+  const Truth tr = truths()[0];
+  const int seeds = 6;
+  std::vector<std::vector<double>> z(4);  // z-scores: g, pole1..3
+  for (int seed = 1; seed <= seeds; ++seed) {
+    SimSpec spec;
+    spec.g = tr.g;
+    spec.poles = tr.poles;
+    spec.seed = std::uint64_t(seed);
+    spec.long_walk = true;
+    spec.step = 3;
+    const SimLog s = simulate(spec);
+    const double tp = push_onset(s.ticks);
+    fit::FitOptions opt;
+    opt.joint_targets.zmp = true;
+    opt.window_begin = last_saturation_before(s.ticks, tp) + 0.05;
+    ASSERT_LT(opt.window_begin, tp);
+    ASSERT_FALSE(saturated_after(s.ticks, opt.window_begin)) << "the ZMP saturates after the push: the test is invalid";
+    const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {s.log}, opt);
+    ASSERT_TRUE(r.converged);
+    ASSERT_EQ(r.shape, fit::PoleShape::Real);
+    ASSERT_EQ(r.parameters.size(), 4u);
+    const double truth[4] = {tr.g, tr.poles[0].real(), tr.poles[1].real(), tr.poles[2].real()};
+    for (int p = 0; p < 4; ++p) {
+      ASSERT_TRUE(r.parameters[std::size_t(p)].identifiable) << r.parameters[std::size_t(p)].name;
+      const double e = r.parameters[std::size_t(p)].value - truth[p];
+      z[std::size_t(p)].push_back(e / r.parameters[std::size_t(p)].std);
+      std::printf("seed %d %-16s %.6g (true %.6g) err %+.2f %% std %.2f %% z %+.2f\n", seed,
+                  r.parameters[std::size_t(p)].name.c_str(), r.parameters[std::size_t(p)].value, truth[p],
+                  100 * e / std::abs(truth[p]), 100 * r.parameters[std::size_t(p)].std / std::abs(truth[p]),
+                  z[std::size_t(p)].back());
+      EXPECT_LE(std::abs(e), 4.5 * r.parameters[std::size_t(p)].std) << r.parameters[std::size_t(p)].name;
+    }
+  }
+  for (int p = 0; p < 4; ++p) {
+    double ss = 0;
+    for (double v : z[std::size_t(p)]) ss += v * v;
+    const double rms = std::sqrt(ss / seeds);
+    std::printf("parameter %d: RMS z-score over %d seeds %.2f\n", p, seeds, rms);
+    // chi-square with 6 dof: RMS z in [0.3, 2.2] holds with probability > 0.99 when the
+    // standard deviations are right
+    EXPECT_GT(rms, 0.3);
+    EXPECT_LT(rms, 2.2);
+  }
+}
+
+// --------------------------------------------------------------------------------------
+// Identifiability
+// --------------------------------------------------------------------------------------
+
+TEST(FitIdentifiability, NoPushDoesNotIdentifyThePoles) {
+  SimSpec spec;
+  spec.magnitude = 0;
+  const SimLog s = simulate(spec);
+  const fit::FitResult poles = fit::fit(fit::ProblemKind::Poles, {s.log}, quiet_options());
+  EXPECT_FALSE(poles.poles_identifiable);
+  EXPECT_FALSE(poles.logs[0].push_detected);
+  for (const auto& e : poles.parameters) EXPECT_FALSE(e.identifiable) << e.name;
+  const io::Json doc = fit::fit_to_json(poles, quiet_options());
+  for (const auto& p : doc["poles"]) {
+    EXPECT_TRUE(p["value"].is_null());
+    EXPECT_TRUE(p["std"].is_null());
+  }
+  EXPECT_TRUE(doc["correlation"]["parameters"].empty());
+  bool said = false;
+  for (const auto& n : poles.notes) said = said || n.find("no push") != std::string::npos;
+  EXPECT_TRUE(said);
+  const fit::FitResult joint = fit::fit(fit::ProblemKind::Joint, {s.log}, quiet_options());
+  for (const auto& e : joint.parameters) EXPECT_FALSE(e.identifiable) << e.name;
+  // the filter itself is still identified by the sensor noise when F_ext is logged
+  const fit::FitResult lpf = fit::fit(fit::ProblemKind::Lpf, {s.log}, quiet_options());
+  EXPECT_TRUE(lpf.parameters[0].identifiable);
+  EXPECT_NEAR(*lpf.lpf_cutoff, 20.0, 0.4);
+}
+
+TEST(FitIdentifiability, FlatForceDoesNotIdentifyTheCutoff) {
+  SimSpec spec;
+  spec.magnitude = 0;
+  spec.force_noise = spec.imu_noise = 0;
+  const SimLog s = simulate(spec);
+  const fit::FitResult lpf = fit::fit(fit::ProblemKind::Lpf, {s.log}, quiet_options());
+  EXPECT_FALSE(lpf.parameters[0].identifiable);
+  const io::Json doc = fit::fit_to_json(lpf, quiet_options());
+  EXPECT_TRUE(doc["lpf_cutoff_radps"]["value"].is_null());
+  EXPECT_FALSE(doc["identifiable"]["lpf_cutoff_radps"].get<bool>());
+}
+
+// --------------------------------------------------------------------------------------
+// Autodiff vs finite differences on the output-error cost
+// --------------------------------------------------------------------------------------
+
+namespace {
+template <typename T>
+T model_cost(const fit::JointModel& m, const std::vector<double>& meas, const T* th) {
+  std::vector<T> pred(m.size());
+  m.predict(th, pred.data());
+  T c = T(0);
+  for (std::size_t i = 0; i < pred.size(); ++i) c += (pred[i] - meas[i]) * (pred[i] - meas[i]);
+  return T(0.5) * c;
+}
+}  // namespace
+
+TEST(FitGradients, AutodiffMatchesFiniteDifferences) {
+  SimSpec spec;
+  const SimLog s = simulate(spec);
+  const fit::LogContext ctx = fit::log_context(s.log, "test");
+  const std::vector<double> raw = fit::raw_external_force(s.log, ctx, "test");
+  for (int mode = 0; mode < 2; ++mode) {
+    fit::JointTargets tg;
+    (mode == 0 ? tg.zmp_cmd : tg.com) = true;
+    fit::JointModel m = fit::make_joint_model(s.log, ctx, tg, raw);
+    if (mode == 1) m.predict_zmp = true;  // COG and ZMP command together, closed loop
+    for (fit::PoleShape shape : {fit::PoleShape::Real, fit::PoleShape::Complex}) {
+      m.shape = shape;
+      // measured: the model at some other parameters, so the cost is not at a minimum
+      const double th_meas[4] = {std::log(15.0), std::log(1.0), std::log(4.0), std::log(25.0)};
+      std::vector<double> meas(m.size());
+      m.predict(th_meas, meas.data());
+      const double th[4] = {std::log(22.0), std::log(0.7), std::log(3.0), std::log(18.0)};
+      using J = ceres::Jet<double, 4>;
+      J tj[4];
+      for (int p = 0; p < 4; ++p) tj[p] = J(th[p], p);
+      const J c = model_cost<J>(m, meas, tj);
+      for (int p = 0; p < 4; ++p) {
+        // central differences, Richardson-extrapolated (error O(h^4))
+        auto central = [&](double h) {
+          double a[4], b[4];
+          std::copy(th, th + 4, a);
+          std::copy(th, th + 4, b);
+          a[p] += h, b[p] -= h;
+          return (model_cost<double>(m, meas, a) - model_cost<double>(m, meas, b)) / (2 * h);
+        };
+        const double h = 1e-3;
+        const double fd = (4 * central(h / 2) - central(h)) / 3;
+        std::printf("mode %d shape %d parameter %d: autodiff %.12g, finite differences %.12g\n", mode, int(shape), p,
+                    c.v[p], fd);
+        EXPECT_NEAR(c.v[p], fd, 1e-6 * std::abs(fd) + 1e-12 * std::abs(c.a))
+            << "mode " << mode << " shape " << int(shape) << " parameter " << p;
+      }
+      EXPECT_NEAR(c.a, model_cost<double>(m, meas, th), 1e-12 * c.a);
+    }
+  }
+}
+
+// --------------------------------------------------------------------------------------
+// Logs on disk: gait-sim CSV + sidecar, user CSV with a column map, corrupt logs
+// --------------------------------------------------------------------------------------
+
+namespace {
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+void write_push(const fs::path& p, double magnitude = 60) {
+  test::write_file(p, R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,)"
+                      R"("profile":"rectangle","magnitude":)" +
+                          std::to_string(magnitude) + R"(,"direction_deg":20,"height":0.8})");
+}
+
+fs::path gait_sim_log(const test::TempDir& dir, const std::string& name, const std::string& extra = "") {
+  write_push(dir / "push.json");
+  const fs::path log = dir / name;
+  const auto r = test::run(q(test::tool("gait-sim")) + " run " + q(test::source_dir() / "data/plans/straight.json") +
+                           " --robot " + q(test::source_dir() / "data/robots/robot.json") + " --push " +
+                           q(dir / "push.json") + " --strategy feedback --force-noise 3 --imu-noise 0.05 " + extra +
+                           " -o " + q(log) + " --summary " + q(dir / (name + ".summary.json")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return log;
+}
+}  // namespace
+
+TEST(FitCli, SidecarParametersAreNeverRead) {
+  test::TempDir dir;
+  const fs::path log = gait_sim_log(dir, "log.csv", "--poles -1,-5,-15 --lpf-cutoff 12");
+  const auto a = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "a.json"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  // remove the controller (and the push) from the sidecar: the same answer
+  io::Json meta = io::Json::parse(test::read_file(log.string() + ".meta.json"));
+  ASSERT_TRUE(meta.contains("controller"));
+  meta.erase("controller");
+  meta.erase("push");
+  test::write_file(log.string() + ".meta.json", meta.dump());
+  const auto b = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "b.json"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  io::Json ja = io::Json::parse(test::read_file(dir / "a.json")), jb = io::Json::parse(test::read_file(dir / "b.json"));
+  EXPECT_EQ(ja["lpf_cutoff_radps"], jb["lpf_cutoff_radps"]);
+  EXPECT_EQ(ja["poles"], jb["poles"]);
+  EXPECT_NEAR(ja["lpf_cutoff_radps"]["value"].get<double>(), 12.0, 12.0 * 0.02);
+  const double want[3] = {-15, -5, -1};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ja["poles"][std::size_t(i)]["value"].get<double>(), want[i], 0.05 * std::abs(want[i]));
+  EXPECT_NO_THROW(io::parse_document(test::read_file(dir / "a.json"), "a.json", "fit"));
+  // without a sidecar and without --robot: exit 2, saying what is missing
+  fs::remove(log.string() + ".meta.json");
+  const auto c = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "c.json"));
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("--robot"), std::string::npos) << c.err;
+  EXPECT_FALSE(fs::exists(dir / "c.json"));
+  // --robot and --walk instead of the sidecar: the same answer
+  const auto d = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q --robot " +
+                           q(test::source_dir() / "data/robots/robot.json") + " --walk " +
+                           q(test::source_dir() / "data/plans/straight.json") + " -o " + q(dir / "d.json") +
+                           " --residuals " + q(dir / "res.csv"));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_EQ(ja["poles"], io::Json::parse(test::read_file(dir / "d.json"))["poles"]);
+  const std::string res = test::read_file(dir / "res.csv");
+  EXPECT_EQ(res.rfind("log,t_s,zmp_cmd_x_meas_m,zmp_cmd_x_fit_m,zmp_cmd_x_res_m,", 0), 0u) << res.substr(0, 200);
+}
+
+TEST(FitCli, HelpStartsWithAnExampleAndBadInputExits2) {
+  const auto h = test::run(q(test::tool("gait-fit")) + " --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_EQ(h.out.rfind("Example", 0), 0u) << h.out.substr(0, 100);
+  const auto u = test::run(q(test::tool("gait-fit")) + " banana x.csv");
+  EXPECT_EQ(u.exit_code, 2);
+  const auto l = test::run(q(test::tool("gait-fit")) + " lpf /nonexistent/log.csv");
+  EXPECT_EQ(l.exit_code, 2);
+}
+
+TEST(FitCli, NonConvergedFitExits3) {
+  test::TempDir dir;
+  const fs::path log = gait_sim_log(dir, "log.csv");
+  const auto r = test::run(q(test::tool("gait-fit")) + " joint " + q(log) +
+                           " --target zmp --max-iterations 1 -q -o " + q(dir / "fit.json"));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(dir / "fit.json"));  // written, with converged false
+  EXPECT_FALSE(io::Json::parse(test::read_file(dir / "fit.json"))["converged"].get<bool>());
+}
+
+namespace {
+/// Rewrites a CSV: the cell of `column` in data row `row` (1-based) set to `value`.
+std::string set_cell(const std::string& csv, const std::string& column, std::size_t row, const std::string& value) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::getline(in, line);
+  out += line + "\n";
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) names.push_back(c);
+  }
+  const std::size_t ci = std::size_t(std::find(names.begin(), names.end(), column) - names.begin());
+  std::size_t r = 0;
+  while (std::getline(in, line)) {
+    ++r;
+    if (r == row) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) f.push_back(c);
+      f[ci] = value;
+      line.clear();
+      for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + f[i];
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+}  // namespace
+
+TEST(FitLogs, CorruptLogsAreRejectedNamingColumnAndRow) {
+  test::TempDir dir;
+  const fs::path log = gait_sim_log(dir, "log.csv");
+  const std::string csv = test::read_file(log);
+  const std::string meta = test::read_file(log.string() + ".meta.json");
+  auto run_on = [&](const std::string& text, const std::string& problem) {
+    const fs::path p = dir / "bad.csv";
+    test::write_file(p, text);
+    test::write_file(p.string() + ".meta.json", meta);
+    return test::run(q(test::tool("gait-fit")) + " " + problem + " " + q(p) + " -q -o " + q(dir / "out.json"));
+  };
+  {  // NaN in a needed column
+    const auto r = run_on(set_cell(csv, "com_x_m", 1500, "nan"), "joint --target com");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("line 1501"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'com_x_m'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out.json"));
+  }
+  {  // NaN in a sensor column
+    const auto r = run_on(set_cell(csv, "imu_ay_mps2", 42, "NaN"), "lpf");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("line 43"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'imu_ay_mps2'"), std::string::npos) << r.err;
+  }
+  {  // non-monotonic time
+    const auto r = run_on(set_cell(csv, "t_s", 300, "0.1"), "poles");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("line 301"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("'t_s'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("time not increasing"), std::string::npos) << r.err;
+  }
+  {  // missing column
+    std::string text = csv;
+    const std::size_t p = text.find("imu_ax_mps2");
+    text.replace(p, 11, "imu_zz_mps2");
+    const auto r = run_on(text, "lpf");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("'imu_ax_mps2'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
+  }
+  {  // a short row
+    std::string text = csv;
+    std::size_t p = 0;
+    for (int i = 0; i < 10; ++i) p = text.find('\n', p) + 1;
+    text.insert(p, "0.5,SS,1\n");
+    const auto r = run_on(text, "lpf");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("line 11"), std::string::npos) << r.err;
+  }
+}
+
+TEST(FitLogs, UserCsvWithColumnMapAndUnits) {
+  // the same log in other column names and units (ms, kN, mm, g0): the same fit
+  SimSpec spec;
+  const SimLog s = simulate(spec);
+  const fit::FitResult ref = fit::fit(fit::ProblemKind::Joint, {s.log}, quiet_options());
+  std::ostringstream csv;
+  csv << "time_ms;RFx_kN;RFy_kN;RFz_kN;LFx_kN;LFy_kN;LFz_kN;accx_g;accy_g;accz_g;cx_mm;cy_mm;icx;icy;izx;izy;"
+         "cmdx;cmdy;vx;vy;ivx;ivy\n";
+  csv.precision(17);
+  const fit::Log& L = s.log;
+  using fit::Sig;
+  for (std::size_t k = 0; k < L.rows; ++k) {
+    csv << L[Sig::time][k] * 1e3 << ';' << L[Sig::rf_fx][k] / 1e3 << ';' << L[Sig::rf_fy][k] / 1e3 << ';'
+        << L[Sig::rf_fz][k] / 1e3 << ';' << L[Sig::lf_fx][k] / 1e3 << ';' << L[Sig::lf_fy][k] / 1e3 << ';'
+        << L[Sig::lf_fz][k] / 1e3 << ';' << L[Sig::imu_ax][k] / 9.80665 << ';' << L[Sig::imu_ay][k] / 9.80665 << ';'
+        << L[Sig::imu_az][k] / 9.80665 << ';' << L[Sig::com_x][k] * 1e3 << ';' << L[Sig::com_y][k] * 1e3 << ';'
+        << L[Sig::ideal_com_x][k] << ';' << L[Sig::ideal_com_y][k] << ';' << L[Sig::ideal_zmp_x][k] << ';'
+        << L[Sig::ideal_zmp_y][k] << ';' << L[Sig::zmp_cmd_x][k] << ';' << L[Sig::zmp_cmd_y][k] << ';'
+        << L[Sig::com_vx][k] << ';' << L[Sig::com_vy][k] << ';' << L[Sig::ideal_com_vx][k] << ';'
+        << L[Sig::ideal_com_vy][k] << '\n';
+  }
+  test::TempDir dir;
+  test::write_file(dir / "user.csv", csv.str());
+  test::write_file(dir / "map.json", R"({"schema":"gaitkit.logmap/1","delimiter":";","columns":{
+      "time":{"column":"time_ms","unit":"ms"},
+      "rf_fx":{"column":"RFx_kN","unit":"kN"},"rf_fy":{"column":"RFy_kN","unit":"kN"},"rf_fz":{"column":"RFz_kN","unit":"kN"},
+      "lf_fx":{"column":"LFx_kN","unit":"kN"},"lf_fy":{"column":"LFy_kN","unit":"kN"},"lf_fz":{"column":"LFz_kN","unit":"kN"},
+      "imu_ax":{"column":"accx_g","unit":"g0"},"imu_ay":{"column":"accy_g","unit":"g0"},"imu_az":{"column":"accz_g","unit":"g0"},
+      "com_x":{"column":"cx_mm","unit":"mm"},"com_y":{"column":"cy_mm","unit":"mm"},
+      "ideal_com_x":"icx","ideal_com_y":"icy","ideal_zmp_x":"izx","ideal_zmp_y":"izy",
+      "zmp_cmd_x":"cmdx","zmp_cmd_y":"cmdy","com_vx":"vx","com_vy":"vy","ideal_com_vx":"ivx","ideal_com_vy":"ivy"}})");
+  fit::ReadOptions ro;
+  const fit::LogMap map = fit::load_map((dir / "map.json").string());
+  ro.map = &map;
+  ro.robot = test_robot();
+  ro.robot_source = "robot.json";
+  ro.walk = short_walk();
+  ro.walk_source = "short.json";
+  const fit::Log user = fit::read_log((dir / "user.csv").string(), ro);
+  const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {user}, quiet_options());
+  ASSERT_TRUE(r.converged);
+  ASSERT_TRUE(r.lpf_cutoff && ref.lpf_cutoff);
+  EXPECT_NEAR(*r.lpf_cutoff, *ref.lpf_cutoff, 1e-6 * *ref.lpf_cutoff);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.poles[std::size_t(i)].re, ref.poles[std::size_t(i)].re, 1e-6 * std::abs(ref.poles[std::size_t(i)].re));
+  // the inline map form, and its errors
+  EXPECT_NO_THROW(fit::parse_map_option("time=t:ms,rf_fx=F:kN*-1"));
+  EXPECT_THROW(fit::parse_map_option("time=t:hours"), InputError);
+  EXPECT_THROW(fit::parse_map_option("tme=t"), InputError);
+  // a bad map document names the JSON path
+  test::write_file(dir / "bad.json", R"({"schema":"gaitkit.logmap/1","columns":{"time":"t","rf_fx":{"column":"F","unit":"furlong"}}})");
+  try {
+    fit::load_map((dir / "bad.json").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/columns/rf_fx/unit"), std::string::npos) << e.what();
+  }
+}
+
+// --------------------------------------------------------------------------------------
+// The lpf problem with a pure delay
+// --------------------------------------------------------------------------------------
+
+TEST(FitLpf, RecoversAPureDelay) {
+  // a controller whose filter sees the raw force 3 samples late: rebuild the logged F_ext
+  SimSpec spec;
+  const SimLog s = simulate(spec);
+  fit::Log log = s.log;
+  const fit::LogContext ctx = fit::log_context(log, "test");
+  const std::vector<double> raw = fit::raw_external_force(log, ctx, "test");
+  const int delay = 3;
+  const double g = 35.0, a = 1 - std::exp(-g * ctx.dt[0]);
+  double y[3] = {0, 0, 0};
+  const fit::Sig fs[3] = {fit::Sig::fext_x, fit::Sig::fext_y, fit::Sig::fext_z};
+  for (std::size_t k = 0; k < log.rows; ++k) {
+    for (int c = 0; c < 3; ++c) {
+      const double u = k >= std::size_t(delay) ? raw[3 * (k - delay) + std::size_t(c)] : 0.0;
+      y[c] += a * (u - y[c]);
+      log.data[int(fs[c])][k] = y[c];
+    }
+  }
+  fit::FitOptions opt;
+  opt.fit_delay = true;
+  opt.max_delay = 0.01;
+  const fit::FitResult r = fit::fit(fit::ProblemKind::Lpf, {log}, opt);
+  ASSERT_TRUE(r.delay_samples);
+  EXPECT_EQ(*r.delay_samples, delay);
+  EXPECT_TRUE(r.delay_identifiable);
+  EXPECT_NEAR(*r.lpf_cutoff, g, 0.02 * g);
+  // without the delay model the fit is worse (and the cut-off biased)
+  const fit::FitResult n = fit::fit(fit::ProblemKind::Lpf, {log}, quiet_options());
+  EXPECT_GT(std::abs(*n.lpf_cutoff - g), std::abs(*r.lpf_cutoff - g));
+}
+
+// --------------------------------------------------------------------------------------
+// Several logs share the parameters; the target p_dis instead of F_ext
+// --------------------------------------------------------------------------------------
+
+TEST(FitMultiLog, LogsShareTheParametersAndPdisTargetWorks) {
+  SimSpec a, b;
+  a.g = b.g = 12;
+  a.poles = b.poles = {-10.0, -4.0, -0.8};
+  a.direction_deg = 0;
+  b.direction_deg = 90;
+  b.seed = 7;
+  const SimLog la = simulate(a), lb = simulate(b);
+  const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {la.log, lb.log}, quiet_options());
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.logs.size(), 2u);
+  EXPECT_NEAR(*r.lpf_cutoff, 12.0, 0.24);
+  const double want[3] = {-10, -4, -0.8};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(r.poles[std::size_t(i)].re, want[i], 0.05 * std::abs(want[i]));
+  // p_dis target of the lpf problem (F_ext columns absent)
+  fit::Log lp = la.log;
+  for (fit::Sig s : {fit::Sig::fext_x, fit::Sig::fext_y, fit::Sig::fext_z}) lp.data[int(s)].clear();
+  const fit::FitResult p = fit::fit(fit::ProblemKind::Lpf, {lp}, quiet_options());
+  EXPECT_EQ(p.channels[0].name, "pdis_x");
+  EXPECT_NEAR(*p.lpf_cutoff, 12.0, 0.24);
+}
