@@ -14,6 +14,14 @@ namespace {
 constexpr size_t kMaxSize = 64 * 1024;
 }  // namespace
 
+// urdfdom 3.0 (Debian bookworm) leaks the links and joints it has read when the joints form
+// a loop (e.g. a joint whose parent and child are the same link): parseURDF links them into
+// a cycle of shared_ptrs (Link::child_links / child_joints / parent_joint) before finding
+// that there is no root, and returns null. gaitkit gets no model and throws InputError;
+// the leak is upstream (cf. ros/urdfdom#154, no loop detection), so LeakSanitizer is told
+// to ignore allocations made inside liburdfdom_model only.
+extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model.so\n"; }
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace gaitkit;
   if (size > kMaxSize) return 0;

@@ -150,3 +150,22 @@ TEST(FuzzRegression, PushOnsetStepOutOfIntRange) {
   expect_input_error([&] { push("2147483647"); }, "push.json: /onset/step: the walk has no single-support phase on step 2147483647");
   EXPECT_GT(push("2").onset, 0.0);
 }
+
+// The same upstream leak must not fail `scripts/test --sanitize` (LeakSanitizer reads this
+// hook only in sanitizer builds; elsewhere it is an unused function).
+extern "C" const char* __lsan_default_suppressions() { return "leak:liburdfdom_model.so\n"; }
+
+// fuzz_urdf (LeakSanitizer): a joint from a link to itself. urdfdom 3.0 leaks the links and
+// joints it has read when the joints form a loop (a cycle of shared_ptrs; upstream, not
+// gaitkit: fuzz_urdf suppresses leaks inside liburdfdom_model). gaitkit must still answer
+// with an InputError, for this loop and a longer one.
+TEST(FuzzRegression, UrdfJointLoop) {
+  expect_input_error([] { urdf_to_document(R"(<robot name=""><link name="l_thigh"></link>)"
+                                           R"(<joint name="" type="floating"><parent link="l_thigh"/>)"
+                                           R"(<child link="l_thigh"/></joint></robot>)"); },
+                     "fuzz.urdf: malformed URDF: ");
+  expect_input_error([] { urdf_to_document(R"(<robot name="r"><link name="a"/><link name="b"/>)"
+                                           R"(<joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>)"
+                                           R"(<joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)"); },
+                     "fuzz.urdf: ");
+}
