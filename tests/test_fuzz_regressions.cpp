@@ -169,3 +169,32 @@ TEST(FuzzRegression, UrdfJointLoop) {
                                            R"(<joint name="j2" type="fixed"><parent link="b"/><child link="a"/></joint></robot>)"); },
                      "fuzz.urdf: ");
 }
+
+// fuzz_urdf (AddressSanitizer, heap-buffer-overflow in TiXmlBase::ReadName): TinyXML 2.6.2
+// steps over the terminating NUL when the text ends inside a multi-byte UTF-8 sequence
+// (here an attribute value ending in the lead byte 0xDF, after an XML declaration, which
+// selects UTF-8) and reads past the buffer. parse_urdf pads the text with NULs.
+TEST(FuzzRegression, UrdfEndsInsideUtf8Sequence) {
+  for (const char* xml : {"<?xml><k e=\"\xDF", "<?xml version=\"1.0\"?><robot name=\"r\xF0",
+                          "<?xml version=\"1.0\"?><robot name=\"r\"><link name=\"a\xE2\x82"}) {
+    SCOPED_TRACE(xml);
+    expect_input_error([&] { urdf_to_document(xml); }, "fuzz.urdf: malformed URDF: ");
+  }
+}
+
+// fuzz_robot (read-back property): com_height 5.81e-315 (a denormal) passed the "positive"
+// check, but omega = sqrt(gravity / com_height) overflowed to inf; the robot was accepted
+// and robot_to_json wrote "omega": null, which does not read back.
+TEST(FuzzRegression, RobotComHeightTooSmallForOmega) {
+  const auto read = [](const std::string& h) {
+    return robot::robot_from_document(io::parse_document(
+        R"({"schema":"gaitkit.robot/1","name":"hand","mass":50,"com_height":)" + h +
+            R"(,"gravity":9.81,"sole":{"length":43223,"width":5.14},"ankle_height":101,"ft_height":1.05,"step_cycle":5.8})",
+        "fuzz.json", "robot"));
+  };
+  expect_input_error([&] { read("5.81e-315"); },
+                     "fuzz.json: /com_height: too small: omega = sqrt(gravity / com_height) is not finite");
+  const robot::Robot r = read("1e-300");  // small, but omega is finite: accepted, and reads back
+  const std::string written = robot::robot_to_json(r).dump();
+  EXPECT_EQ(robot::robot_from_document(io::parse_document(written, "written.json", "robot")).omega, r.omega);
+}

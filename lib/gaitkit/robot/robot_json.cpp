@@ -149,6 +149,8 @@ Robot robot_from_document(const io::Document& doc) {
       root["com_height"].fail("disagrees with com[2] = " + format_number(r.com.z()));
   }
   r.omega = lipm_omega(r.gravity, r.com_height);
+  if (!std::isfinite(r.omega))  // e.g. com_height 5.81e-315: gravity / com_height overflows
+    root["com_height"].fail("too small: omega = sqrt(gravity / com_height) is not finite");
   if (root.has("omega")) {
     const double w = root["omega"].number();
     if (!close(w, r.omega))

@@ -119,7 +119,13 @@ Model parse_urdf(std::string_view xml, const std::string& source) {
   {
     CaptureErrors capture;
     try {
-      parsed = urdf::parseURDF(std::string(xml));
+      // TinyXML 2.6.2 (under urdfdom) steps over the terminating NUL when the text ends
+      // inside a multi-byte UTF-8 sequence (e.g. `<?xml><k e="` then byte 0xDF: it skips
+      // the sequence length given by the lead byte) and reads on past the buffer. Four
+      // more NULs (the longest sequence) keep it inside; the text it parses is unchanged.
+      std::string padded(xml);
+      padded.append(4, '\0');
+      parsed = urdf::parseURDF(padded);
     } catch (const std::exception& e) {
       capture.messages.push_back(e.what());
     }
