@@ -37,15 +37,30 @@ plan::Footsteps footsteps(const io::Json& j) {
 // One re-plan of 3 free steps (SS + 3 steps, 3.1 s window): layout, chain (14) and the
 // QP (21) for x and y.
 static void BM_Replan3Steps(benchmark::State& state) {
-  plan::Footsteps f = footsteps(walk_json(4, "single"));
-  if (state.range(0)) f.document = io::Json::object();  // without the source document to carry along
+  const plan::Footsteps f = footsteps(walk_json(4, "single"));
+  react::PlacementOptions opt;
+  opt.carry_document = false;  // a controller's loop: nothing is written out
+  react::Replanner replanner;  // workspace and result reused: no allocation after the first call
+  react::Placement p;
+  for (auto _ : state) {
+    replanner.place(f, opt, p);
+    benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
+    benchmark::DoNotOptimize(p.axis[1]->solution.x.data());
+  }
+}
+BENCHMARK(BM_Replan3Steps);
+
+// The same through the one-shot place_footsteps (fresh workspace and result, the source
+// JSON document copied into the result as gait-react writes it).
+static void BM_Replan3StepsOneShot(benchmark::State& state) {
+  const plan::Footsteps f = footsteps(walk_json(4, "single"));
   react::PlacementOptions opt;
   for (auto _ : state) {
     auto p = react::place_footsteps(f, opt);
     benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
   }
 }
-BENCHMARK(BM_Replan3Steps)->Arg(0)->Arg(1);
+BENCHMARK(BM_Replan3StepsOneShot);
 
 // The preview-control equivalent of that re-plan: running the preview controller over the
 // same 3.1 s window at 5 ms (gains precomputed, as a controller would have them).

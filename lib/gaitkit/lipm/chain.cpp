@@ -8,9 +8,14 @@ namespace gaitkit::lipm {
 // S = A_m ... A_{j+1} (the product of the later transitions), segment j contributes
 // S B2_j to boundary j+1 and S B1_j to boundary j; then S <- S A_j.
 Chain chain(const std::vector<SegmentTiming>& segments) {
-  const int m = int(segments.size());
   Chain c;
-  c.B_hat = Eigen::MatrixXd::Zero(2, 2 * (m + 1));
+  chain_into(segments, c);
+  return c;
+}
+
+void chain_into(const std::vector<SegmentTiming>& segments, Chain& c) {
+  const int m = int(segments.size());
+  c.B_hat.setZero(2, 2 * (m + 1));
   Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
   for (int j = m - 1; j >= 0; --j) {
     const Transition t = transition(segments[j].omega, segments[j].duration);  // ERRATA E5
@@ -19,7 +24,6 @@ Chain chain(const std::vector<SegmentTiming>& segments) {
     S = S * t.A;
   }
   c.A_hat = S;
-  return c;
 }
 
 }  // namespace gaitkit::lipm

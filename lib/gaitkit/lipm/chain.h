@@ -20,5 +20,7 @@ struct Chain {
 
 /// (14) with the transitions of ERRATA E5.
 Chain chain(const std::vector<SegmentTiming>& segments);
+/// The same into `out` (B_hat's storage is reused when the size is unchanged).
+void chain_into(const std::vector<SegmentTiming>& segments, Chain& out);
 
 }  // namespace gaitkit::lipm

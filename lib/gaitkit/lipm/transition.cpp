@@ -7,7 +7,10 @@ namespace gaitkit::lipm {
 // Sec. IV-B, ERRATA E5.
 Transition transition(double w, double T) {
   const double wT = w * T, wT2 = wT * wT, wT3 = wT2 * wT;
-  const double c = std::cosh(wT), s = std::sinh(wT);
+  // cosh and sinh from one expm1 (accurate for small wT too): with em = e^{wT} - 1,
+  // sinh = em (e^{wT} + 1) / (2 e^{wT}), cosh - 1 = em^2 / (2 e^{wT}).
+  const double em = std::expm1(wT), e = 1 + em;
+  const double s = 0.5 * em * (e + 1) / e, c = 1 + 0.5 * em * em / e;
   Transition t;
   t.A << c, s / w, w * s, c;
   t.B1 << ((6 - wT2) * c + 6) / wT2 - 12 * s / wT3, 2 * (2 * c + 1) / (w * wT) - (6 + wT2) * s / (w * wT2),

@@ -21,7 +21,12 @@ const char* to_string(StartPhase p) {
   }
 }
 
-Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d yaw_rotation(double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Eigen::Matrix3d R;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
 
 std::size_t min_steps(StartPhase p) { return p == StartPhase::Rest ? 3 : 2; }
 

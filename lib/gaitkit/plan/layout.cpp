@@ -29,7 +29,10 @@ namespace {
 
 class Builder {
  public:
-  explicit Builder(const Footsteps& f, const Eigen::Vector3d& first) : f_(f), point_(first) {}
+  Builder(const Footsteps& f, const Eigen::Vector3d& first, std::vector<SegmentSpec>& out)
+      : f_(f), point_(first), segs_(out) {
+    segs_.clear();
+  }
 
   void add(Phase phase, int step, double duration, const Eigen::Vector3d& to) {
     SegmentSpec s;
@@ -51,46 +54,47 @@ class Builder {
       add(Phase::SS, int(k), ss(k), foot_zmp(f_, k, false));
     }
   }
-  std::vector<SegmentSpec> take() { return std::move(segs_); }
 
  private:
   const Footsteps& f_;
   Eigen::Vector3d point_;
-  std::vector<SegmentSpec> segs_;
+  std::vector<SegmentSpec>& segs_;
 };
 
 }  // namespace
 
 std::vector<SegmentSpec> layout(const Footsteps& f) {
+  std::vector<SegmentSpec> segs;
+  layout_into(f, segs);
+  return segs;
+}
+
+void layout_into(const Footsteps& f, std::vector<SegmentSpec>& segs) {
   const std::size_t n = f.steps.size();
   auto with_start_zmp = [&](Eigen::Vector3d p) {
     if (f.start_zmp) p.head<2>() = *f.start_zmp;
     return p;
   };
-  std::vector<SegmentSpec> segs;
   switch (f.phase) {
     case StartPhase::Single: {  // ERRATA E6: foot 0 is the stance foot
-      Builder b(f, with_start_zmp(foot_zmp(f, 0, true)));
+      Builder b(f, with_start_zmp(foot_zmp(f, 0, true)), segs);
       b.add(Phase::SS, 0, b.ss(0), foot_zmp(f, 0, false));
       b.walk(1, n - 1);
-      segs = b.take();
       break;
     }
     case StartPhase::Double: {  // feet 0 (rear) and 1 (front, landed) fixed
-      Builder b(f, with_start_zmp(foot_zmp(f, 0, false)));
+      Builder b(f, with_start_zmp(foot_zmp(f, 0, false)), segs);
       b.walk(1, n - 1);
-      segs = b.take();
       break;
     }
     case StartPhase::Rest: {
       const Eigen::Vector3d mid0 = 0.5 * (f.steps[0].position + f.steps[1].position);
       const Eigen::Vector3d mid1 = 0.5 * (f.steps[n - 2].position + f.steps[n - 1].position);
-      Builder b(f, with_start_zmp(mid0));
+      Builder b(f, with_start_zmp(mid0), segs);
       b.add(Phase::Rest, -1, *f.timing.rest_start, with_start_zmp(mid0));
       b.walk(1, n - 2);
       b.add(Phase::DS, int(n - 1), b.ds(n - 1), mid1);
       b.add(Phase::Rest, -1, *f.timing.rest_end, mid1);
-      segs = b.take();
       break;
     }
   }
@@ -117,7 +121,6 @@ std::vector<SegmentSpec> layout(const Footsteps& f) {
       io::fail(f.source, f.com_height ? root / "com_height" : root / "com_z" / j,
                "COG height above the ZMP of segment " + std::to_string(j) + " is not positive");
   }
-  return segs;
 }
 
 }  // namespace gaitkit::plan

@@ -34,6 +34,9 @@ struct SegmentSpec {
 /// The segments of a footstep plan (InputError if com_z has the wrong length or a
 /// height is not positive).
 std::vector<SegmentSpec> layout(const Footsteps& f);
+/// The same into `out` (cleared; its capacity is reused: no allocation once it is large
+/// enough, for re-planning loops).
+void layout_into(const Footsteps& f, std::vector<SegmentSpec>& out);
 
 /// ZMP boundary point of foot k: foot + R x_ini (ini = true) or foot + R x_end, (15)-(16).
 Eigen::Vector3d foot_zmp(const Footsteps& f, std::size_t k, bool ini);

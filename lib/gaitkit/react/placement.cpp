@@ -2,14 +2,12 @@
 
 #include <cmath>
 
-#include "gaitkit/lipm/chain.h"
-#include "gaitkit/plan/layout.h"
 
 namespace gaitkit::react {
 
 const char* to_string(Terminal t) { return t == Terminal::Foot ? "foot" : "zmp"; }
 
-std::vector<int> free_steps(const plan::Footsteps& f) {
+std::vector<int> free_steps(const plan::Footsteps& f) {  // ERRATA E6
   const int first = f.phase == plan::StartPhase::Double ? 2 : 1;
   std::vector<int> out;
   for (int k = first; k < int(f.steps.size()); ++k) out.push_back(k);
@@ -21,122 +19,180 @@ namespace {
 // The foot owning each ZMP boundary of the layout (-1: none): an SS segment on foot k
 // starts at its ini point and ends at its end point; a DS onto foot k starts at the end
 // point of foot k-1 (ERRATA E6, (15)-(16)).
-std::vector<int> boundary_owners(const std::vector<plan::SegmentSpec>& segs) {
-  std::vector<int> own(segs.size() + 1, -1);
+void boundary_owners(const std::vector<plan::SegmentSpec>& segs, std::vector<int>& own) {
+  own.assign(segs.size() + 1, -1);
   for (std::size_t j = 0; j < segs.size(); ++j) {
     const auto& s = segs[j];
     own[j] = s.phase == plan::Phase::SS ? s.step : s.step - 1;
     if (s.phase == plan::Phase::SS) own[j + 1] = s.step;
   }
-  return own;
 }
 
-}  // namespace
-
-Placement place_footsteps(const plan::Footsteps& f, const PlacementOptions& opt) {
-  if (f.phase == plan::StartPhase::Rest)
-    io::fail(f.source, io::Json::json_pointer("/start/phase"),
-             "foot placement needs a \"single\" or \"double\" start (the current state), got \"rest\"");
-  const std::vector<int> free = free_steps(f);
-  const int n = int(free.size());
-  if (n < 2)
-    throw NumericalError("foot-placement QP needs at least two free steps, got " + std::to_string(n) +
-                         " (with one, M Q^-1 M^T is singular: ERRATA E7)");
-
-  std::vector<double> w = opt.weights;
-  if (w.empty() && f.document.contains("qp") && f.document["qp"].contains("weights")) {
-    const io::Json& jw = f.document["qp"]["weights"];
-    for (const auto& v : jw) w.push_back(v.get<double>());
-    if (int(w.size()) != n)
-      io::fail(f.source, io::Json::json_pointer("/qp/weights"),
-               "expected " + std::to_string(n) + " weights (one per free step), got " + std::to_string(w.size()));
+// The weights (diagonal of Q): --weights, else "qp": {"weights"} of the document, else 1.
+void placement_weights(const plan::Footsteps& f, const PlacementOptions& opt, int n, std::vector<double>& w) {
+  w.assign(opt.weights.begin(), opt.weights.end());
+  if (w.empty() && f.document.is_object()) {
+    const auto qp = f.document.find("qp");
+    if (qp != f.document.end() && qp->is_object() && qp->contains("weights")) {
+      for (const auto& v : (*qp)["weights"]) w.push_back(v.get<double>());
+      if (int(w.size()) != n)
+        io::fail(f.source, io::Json::json_pointer("/qp/weights"),
+                 "expected " + std::to_string(n) + " weights (one per free step), got " + std::to_string(w.size()));
+    }
   }
-  if (w.empty()) w.assign(n, 1.0);
+  if (w.empty()) w.assign(std::size_t(n), 1.0);
   if (int(w.size()) != n)
     throw InputError("--weights: expected " + std::to_string(n) + " weights (one per free step), got " +
                      std::to_string(w.size()));
   for (double v : w)
     if (!(v > 0) || !std::isfinite(v)) throw InputError("--weights: weights must be positive numbers");
+}
 
-  const std::vector<plan::SegmentSpec> segs = plan::layout(f);
-  const std::vector<int> own = boundary_owners(segs);
-  std::vector<lipm::SegmentTiming> timing;
+// Bounds of the free steps on axis a (--max-deviation and per-step "bounds"); false when none.
+bool placement_bounds(const plan::Footsteps& f, const PlacementOptions& opt, const std::vector<int>& free, int a,
+                      QpProblem& prob) {
+  const int n = int(free.size());
+  bool any = opt.max_deviation.has_value();
+  for (int i = 0; i < n && !any; ++i)
+    any = opt.use_document_bounds && f.steps[std::size_t(free[std::size_t(i)])].bounds[std::size_t(a)];
+  if (!any) return false;  // (no allocation on the unbounded path)
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -INFINITY), hi = Eigen::VectorXd::Constant(n, INFINITY);
+  for (int i = 0; i < n; ++i) {
+    const auto& bound = f.steps[std::size_t(free[std::size_t(i)])].bounds[std::size_t(a)];
+    if (opt.max_deviation) {
+      lo(i) = prob.x_ref(i) - *opt.max_deviation;
+      hi(i) = prob.x_ref(i) + *opt.max_deviation;
+      any = true;
+    }
+    if (opt.use_document_bounds && bound) {
+      lo(i) = std::max(lo(i), (*bound)[0]);
+      hi(i) = std::min(hi(i), (*bound)[1]);
+      any = true;
+    }
+    if (lo(i) > hi(i))
+      throw NumericalError("infeasible bounds on step " + std::to_string(free[std::size_t(i)]) + ": empty interval");
+  }
+  if (any) {
+    prob.lo = std::move(lo);
+    prob.hi = std::move(hi);
+  }
+  return any;
+}
+
+// Everything of a Footsteps but its source document.
+void copy_without_document(const plan::Footsteps& from, plan::Footsteps& to) {
+  to.gravity = from.gravity;
+  to.com_height = from.com_height;
+  to.com_z = from.com_z;
+  to.timing = from.timing;
+  to.zmp_ini = from.zmp_ini;
+  to.zmp_end = from.zmp_end;
+  to.phase = from.phase;
+  to.start_com = from.start_com;
+  to.start_zmp = from.start_zmp;
+  to.steps = from.steps;
+  to.source = from.source;
+}
+
+}  // namespace
+
+Placement place_footsteps(const plan::Footsteps& f, const PlacementOptions& opt) {
+  Replanner r;
+  Placement out;
+  r.place(f, opt, out);
+  return out;
+}
+
+void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out) {
+  if (f.phase == plan::StartPhase::Rest)
+    io::fail(f.source, io::Json::json_pointer("/start/phase"),
+             "foot placement needs a \"single\" or \"double\" start (the current state), got \"rest\"");
+  const int first = f.phase == plan::StartPhase::Double ? 2 : 1;  // ERRATA E6
+  const int n = int(f.steps.size()) - first;
+  if (n < 2)
+    throw NumericalError("foot-placement QP needs at least two free steps, got " + std::to_string(std::max(n, 0)) +
+                         " (with one, M Q^-1 M^T is singular: ERRATA E7)");
+  placement_weights(f, opt, n, weights_);
+
+  plan::layout_into(f, segs_);
+  boundary_owners(segs_, owner_);
+  timing_.clear();
   double S = 0;
-  for (const auto& s : segs) {
-    timing.push_back({s.omega, s.duration});
+  for (const auto& s : segs_) {
+    timing_.push_back({s.omega, s.duration});
     S += s.omega * s.duration;
   }
-  const lipm::Chain ch = lipm::chain(timing);  // (14)
-  const plan::ComState X1 = plan::initial_com(f, segs);
-  const double w_last = segs.back().omega;
+  lipm::chain_into(timing_, chain_);  // (14)
+  const lipm::Chain& ch = chain_;
+  const plan::ComState X1 = plan::initial_com(f, segs_);
+  const double w_last = segs_.back().omega;
   Eigen::Matrix2d L;  // ERRATA E9
   L << std::exp(-S), std::exp(-S) / w_last, 1.0, -1.0 / w_last;
 
-  std::vector<int> col_of(f.steps.size(), -1);
-  for (int i = 0; i < n; ++i) col_of[free[i]] = i;
-
-  Placement out;
-  out.free_steps = free;
-  out.terminal = opt.terminal;
-  out.result = f;
-  for (int a = 0; a < 2; ++a) {
-    if (!opt.axes[a]) continue;
-    // P = K x_f + P_offset (18) over all boundaries; fixed boundaries go to N.
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(2 * (segs.size() + 1), n);
-    Eigen::VectorXd P0 = Eigen::VectorXd::Zero(2 * (segs.size() + 1));  // fixed values + offsets
-    for (std::size_t b = 0; b <= segs.size(); ++b) {
-      const double value = b < segs.size() ? segs[b].zmp_start(a) : segs.back().zmp_end(a);
-      const int owner = own[b];
-      if (owner >= 0 && col_of[owner] >= 0) {
-        K(2 * b, col_of[owner]) = 1.0;
-        P0(2 * b) = value - f.steps[owner].position(a);  // (R x_ini|end)_axis
-      } else {
-        P0(2 * b) = value;
-      }
-      // pdot = 0 at every bound (17)
-    }
-    const int last = n - 1;
-    const double xc = opt.terminal == Terminal::Foot ? 0.0 : P0(2 * segs.size());
-    Eigen::MatrixXd M = ch.B_hat * K;  // ERRATA E7: M = Bhat K - E
-    M(0, last) -= 1.0;
-    Eigen::Vector2d N = Eigen::Vector2d(xc, 0.0) - ch.A_hat * X1[a] - ch.B_hat * P0;
-
-    AxisPlacement ap;
-    ap.scaling = L;
-    ap.problem.M = L * M;
-    ap.problem.N = L * N;
-    ap.problem.q = Eigen::Map<const Eigen::VectorXd>(w.data(), n);
-    ap.problem.x_ref.resize(n);
-    for (int i = 0; i < n; ++i) ap.problem.x_ref(i) = f.steps[free[i]].position(a);
-    bool any_bound = false;
-    Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -INFINITY), hi = Eigen::VectorXd::Constant(n, INFINITY);
-    for (int i = 0; i < n; ++i) {
-      if (opt.max_deviation) {
-        lo(i) = ap.problem.x_ref(i) - *opt.max_deviation;
-        hi(i) = ap.problem.x_ref(i) + *opt.max_deviation;
-        any_bound = true;
-      }
-      if (opt.use_document_bounds && f.steps[free[i]].bounds[a]) {
-        lo(i) = std::max(lo(i), (*f.steps[free[i]].bounds[a])[0]);
-        hi(i) = std::min(hi(i), (*f.steps[free[i]].bounds[a])[1]);
-        any_bound = true;
-      }
-      if (lo(i) > hi(i))
-        throw NumericalError("infeasible bounds on step " + std::to_string(free[i]) + ": empty interval");
-    }
-    if (any_bound) {
-      ap.problem.lo = lo;
-      ap.problem.hi = hi;
-    }
-    ap.bounded = any_bound;
-    ap.solution = any_bound ? solve_bounded_qp(ap.problem) : solve_equality_qp(ap.problem);
-    for (int i = 0; i < n; ++i) out.result.steps[free[i]].position(a) = ap.solution.x(i);
-    // terminal residual through (14) in unscaled units
-    const Eigen::Vector2d XT = ch.A_hat * X1[a] + ch.B_hat * (K * ap.solution.x + P0);
-    ap.terminal_residual = XT - Eigen::Vector2d(ap.solution.x(last) + xc, 0.0);
-    out.axis[a] = std::move(ap);
+  out.free_steps.resize(std::size_t(n));
+  column_.assign(f.steps.size(), -1);
+  for (int i = 0; i < n; ++i) {
+    out.free_steps[std::size_t(i)] = first + i;
+    column_[std::size_t(first + i)] = i;
   }
-  return out;
+  out.terminal = opt.terminal;
+  if (opt.carry_document)
+    out.result = f;
+  else
+    copy_without_document(f, out.result);
+
+  const std::size_t nb = segs_.size() + 1;  // boundaries
+  const int last = n - 1;
+  for (int a = 0; a < 2; ++a) {
+    if (!opt.axes[std::size_t(a)]) {
+      out.axis[std::size_t(a)].reset();
+      continue;
+    }
+    AxisPlacement& ap = out.axis[std::size_t(a)] ? *out.axis[std::size_t(a)] : out.axis[std::size_t(a)].emplace();
+    // P = K x_f + P_offset (18): a boundary owned by free foot k contributes its Bhat
+    // p-column to column k of M and Bhat (R x_ini|end)_axis to the constant; a fixed
+    // boundary contributes Bhat p. pdot = 0 at every bound (17). ERRATA E7: M = Bhat K - E.
+    ap.problem.M.setZero(2, n);
+    Eigen::Vector2d BP0 = Eigen::Vector2d::Zero();  // Bhat P_offset (fixed values + offsets)
+    double xc = 0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const double value = b < segs_.size() ? segs_[b].zmp_start(a) : segs_.back().zmp_end(a);
+      const int owner = owner_[b];
+      const int col = owner >= 0 ? column_[std::size_t(owner)] : -1;
+      const double offset = col >= 0 ? value - f.steps[std::size_t(owner)].position(a) : value;  // (R x)_axis
+      if (col >= 0) ap.problem.M.col(col) += ch.B_hat.col(Eigen::Index(2 * b));
+      BP0 += ch.B_hat.col(Eigen::Index(2 * b)) * offset;
+      if (b + 1 == nb && opt.terminal == Terminal::Zmp) xc = offset;
+    }
+    ap.problem.M(0, last) -= 1.0;
+    const Eigen::Vector2d N = Eigen::Vector2d(xc, 0.0) - ch.A_hat * X1[std::size_t(a)] - BP0;
+
+    ap.scaling = L;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d c = ap.problem.M.col(i);
+      ap.problem.M.col(i) = L * c;  // in place, no temporary matrix
+    }
+    ap.problem.N = L * N;
+    ap.problem.q = Eigen::Map<const Eigen::VectorXd>(weights_.data(), n);
+    ap.problem.x_ref.resize(n);
+    for (int i = 0; i < n; ++i) ap.problem.x_ref(i) = f.steps[std::size_t(first + i)].position(a);
+    ap.problem.lo.resize(0);
+    ap.problem.hi.resize(0);
+    ap.bounded = placement_bounds(f, opt, out.free_steps, a, ap.problem);
+    if (ap.bounded)
+      ap.solution = solve_bounded_qp(ap.problem);
+    else
+      solve_equality_qp(ap.problem, ap.solution);
+    for (int i = 0; i < n; ++i) out.result.steps[std::size_t(first + i)].position(a) = ap.solution.x(i);
+    // terminal residual through (14) in unscaled units: X(T_{m+1}) = Ahat X1 + Bhat P
+    Eigen::Vector2d XT = ch.A_hat * X1[std::size_t(a)] + BP0;
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int owner = owner_[b];
+      const int col = owner >= 0 ? column_[std::size_t(owner)] : -1;
+      if (col >= 0) XT += ch.B_hat.col(Eigen::Index(2 * b)) * ap.solution.x(col);
+    }
+    ap.terminal_residual = XT - Eigen::Vector2d(ap.solution.x(last) + xc, 0.0);
+  }
 }
 
 io::Json placement_to_json(const Placement& p, const plan::Footsteps& reference) {

@@ -16,7 +16,9 @@
 #include <optional>
 #include <vector>
 
+#include "gaitkit/lipm/chain.h"
 #include "gaitkit/plan/footsteps.h"
+#include "gaitkit/plan/layout.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/qp.h"
 
@@ -31,6 +33,10 @@ struct PlacementOptions {
   std::array<bool, 2> axes{true, true};  ///< which of x, y are re-planned (z never changes)
   std::optional<double> max_deviation;   ///< |x_f - x_ref| <= d on every free step and axis
   bool use_document_bounds = true;       ///< per-step "bounds" of the document
+  /// Copy the source document (unknown blocks such as "qp") into Placement::result; a
+  /// re-planning loop that writes no document turns this off (result.document is then left
+  /// as it was: null in a fresh Placement).
+  bool carry_document = true;
 };
 
 struct AxisPlacement {
@@ -55,6 +61,22 @@ std::vector<int> free_steps(const plan::Footsteps& f);
 /// count or non-positive weights; NumericalError for fewer than two free steps, a
 /// singular system or infeasible bounds.
 Placement place_footsteps(const plan::Footsteps& f, const PlacementOptions& opt);
+
+/// place_footsteps for a re-planning loop: the workspace (layout, chain (14)) and the
+/// output are reused, so that a re-plan of the same shape as the previous one performs no
+/// heap allocation (unbounded QP, carry_document off; the bounded solver still allocates).
+class Replanner {
+ public:
+  /// Same contract and result as place_footsteps(f, opt), written into `out`.
+  void place(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out);
+
+ private:
+  std::vector<plan::SegmentSpec> segs_;
+  std::vector<lipm::SegmentTiming> timing_;
+  lipm::Chain chain_;
+  std::vector<int> owner_, column_;
+  std::vector<double> weights_;
+};
 
 /// The "reaction" block: free indices, reference and new positions, deltas, Lagrange
 /// multipliers, active bounds, terminal residual.

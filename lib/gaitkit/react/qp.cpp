@@ -25,9 +25,11 @@ void check_shapes(const QpProblem& p) {
     if (!(p.q(i) > 0)) throw std::invalid_argument("QP: weights must be positive");
 }
 
-// Solves S y = b for the small symmetric PSD S, throwing when it is singular.
-Eigen::VectorXd solve_spd(const Eigen::MatrixXd& S, const Eigen::VectorXd& b, const char* what) {
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(S);
+// Solves S y = b for the small symmetric PSD S, throwing when it is singular (fixed-size
+// 2 x 2 for the two terminal rows: no allocation).
+template <class Matrix, class Vector>
+Vector solve_spd(const Matrix& S, const Vector& b, const char* what) {
+  Eigen::FullPivLU<Matrix> lu(S);
   const double scale = S.cwiseAbs().maxCoeff();
   lu.setThreshold(1e-13);
   if (!(scale > 0) || lu.rank() < S.rows())
@@ -35,37 +37,67 @@ Eigen::VectorXd solve_spd(const Eigen::MatrixXd& S, const Eigen::VectorXd& b, co
   return lu.solve(b);
 }
 
+// The 2 x 2 case in closed form (S is well conditioned after the scaling of ERRATA E9).
+Eigen::Vector2d solve_spd2(const Eigen::Matrix2d& S, const Eigen::Vector2d& b, const char* what) {
+  const double scale = S.cwiseAbs().maxCoeff();
+  const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  if (!(scale > 0) || !(std::abs(det) > 1e-13 * scale * scale))
+    throw NumericalError(std::string(what) + ": M Q^-1 M^T is singular (at least two free steps are needed, ERRATA E7)");
+  return Eigen::Vector2d(S(1, 1) * b(0) - S(0, 1) * b(1), S(0, 0) * b(1) - S(1, 0) * b(0)) / det;
+}
+
 void fill_multipliers(const QpProblem& p, QpSolution& s) {
   const int n = int(p.x_ref.size());
-  const Eigen::VectorXd g = p.q.cwiseProduct(s.x - p.x_ref) + p.M.transpose() * s.lambda;
-  s.mu = Eigen::VectorXd::Zero(n);
-  s.active.assign(n, Active::None);
+  // gradient of the Lagrangian without the bound terms, g_i = q_i (x_i - r_i) + (M^T lambda)_i
+  auto g = [&](int i) { return p.q(i) * (s.x(i) - p.x_ref(i)) + p.M.col(i).dot(s.lambda); };
+  s.mu.setZero(n);
+  s.active.assign(std::size_t(n), Active::None);
   for (int i = 0; i < n; ++i) {
     if (s.x(i) >= hi_of(p, i)) {
-      s.active[i] = Active::Upper;
+      s.active[std::size_t(i)] = Active::Upper;
       s.mu(i) = -g(i);
     } else if (s.x(i) <= lo_of(p, i)) {
-      s.active[i] = Active::Lower;
+      s.active[std::size_t(i)] = Active::Lower;
       s.mu(i) = g(i);
     }
   }
-  s.equality_residual = (p.M * s.x - p.N).cwiseAbs().maxCoeff();
+  s.equality_residual = 0;
+  for (int k = 0; k < p.M.rows(); ++k)
+    s.equality_residual = std::max(s.equality_residual, std::abs(p.M.row(k).dot(s.x) - p.N(k)));
 }
 
 }  // namespace
 
 // (21), ERRATA E8: x = x_ref - Q^-1 M^T (M Q^-1 M^T)^-1 (M x_ref - N).
 QpSolution solve_equality_qp(const QpProblem& p) {
-  check_shapes(p);
-  const Eigen::VectorXd qinv = p.q.cwiseInverse();
-  const Eigen::MatrixXd MQi = p.M * qinv.asDiagonal();
-  const Eigen::MatrixXd S = MQi * p.M.transpose();
   QpSolution s;
-  s.lambda = solve_spd(S, p.M * p.x_ref - p.N, "foot-placement QP");
-  s.x = p.x_ref - MQi.transpose() * s.lambda;
+  solve_equality_qp(p, s);
+  return s;
+}
+
+void solve_equality_qp(const QpProblem& p, QpSolution& s) {
+  check_shapes(p);
+  const int n = int(p.x_ref.size());
+  if (p.M.rows() == 2) {  // the terminal rows of (19): fixed-size, allocation-free
+    Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = -p.N.head<2>();
+    for (int i = 0; i < n; ++i) {
+      S.noalias() += p.M.col(i) * p.M.col(i).transpose() / p.q(i);
+      b.noalias() += p.M.col(i) * p.x_ref(i);
+    }
+    const Eigen::Vector2d lambda = solve_spd2(S, b, "foot-placement QP");
+    s.lambda = lambda;
+    s.x.resize(n);
+    for (int i = 0; i < n; ++i) s.x(i) = p.x_ref(i) - p.M.col(i).dot(lambda) / p.q(i);
+  } else {
+    const Eigen::VectorXd qinv = p.q.cwiseInverse();
+    const Eigen::MatrixXd MQi = p.M * qinv.asDiagonal();
+    const Eigen::MatrixXd S = MQi * p.M.transpose();
+    s.lambda = solve_spd(S, Eigen::VectorXd(p.M * p.x_ref - p.N), "foot-placement QP");
+    s.x = p.x_ref - MQi.transpose() * s.lambda;
+  }
   s.iterations = 1;
   fill_multipliers(p, s);
-  return s;
 }
 
 namespace {

@@ -30,6 +30,8 @@ struct QpSolution {
 /// (21) with Q^-1 (ERRATA E8), solved through a pivoted LDLT of M Q^-1 M^T (ERRATA E9).
 /// Throws NumericalError when M Q^-1 M^T is singular (e.g. one free foot, ERRATA E7).
 QpSolution solve_equality_qp(const QpProblem& p);
+/// The same into `s`, reusing its storage (no allocation when the sizes are unchanged).
+void solve_equality_qp(const QpProblem& p, QpSolution& s);
 
 /// The exact box-constrained QP: semismooth Newton on the (concave, piecewise quadratic)
 /// dual in lambda, x(lambda) = clip(x_ref - Q^-1 M^T lambda, lo, hi), with a line search.

@@ -1,0 +1,87 @@
+// A controller's re-plan loop (react::Replanner) performs no heap allocation once its
+// workspace is warm, and gives exactly place_footsteps' answer. This executable replaces
+// the global operator new to count allocations (hence a test file of its own).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "gaitkit/react/placement.h"
+#include "support/plans.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace gaitkit {
+namespace {
+
+plan::Footsteps single_walk(int n) {
+  io::Json j = test::walk_json(n, "single");
+  j["start"]["com"] = {{"x", {0.0, 0.35}}, {"y", {0.03, -0.1}}};
+  return test::footsteps(j);
+}
+
+TEST(ReplanAlloc, WarmReplannerDoesNotAllocate) {
+  const plan::Footsteps f = single_walk(4);
+  react::PlacementOptions opt;
+  opt.carry_document = false;
+  react::Replanner r;
+  react::Placement out;
+  r.place(f, opt, out);  // warm-up: sizes the workspace and the result
+  const long before = g_allocations.load();
+  for (int k = 0; k < 10; ++k) r.place(f, opt, out);
+  EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10 warm re-plans";
+}
+
+TEST(ReplanAlloc, ReplannerEqualsOneShotAcrossShapes) {
+  // Reusing one workspace over documents of different shapes (3, 5, 4 free steps, single
+  // and double starts, bounded or not) gives bit-identical results to a fresh solve.
+  react::Replanner r;
+  react::Placement out;
+  for (const auto& [n, phase, bound] : std::vector<std::tuple<int, std::string, bool>>{
+           {4, "single", false}, {6, "double", true}, {5, "single", true}, {4, "single", false}}) {
+    io::Json j = test::walk_json(n, phase);
+    j["start"]["com"] = {{"x", {0.02, 0.3}}, {"y", {0.03, -0.12}}};
+    const plan::Footsteps f = test::footsteps(j);
+    react::PlacementOptions opt;
+    opt.axes = {true, n != 5};  // one shape with y switched off
+    if (bound) {  // a bound just inside the unbounded deviation: active on the largest move
+      const react::Placement free_sol = react::place_footsteps(f, opt);
+      double d = 0;
+      for (const auto& ax : free_sol.axis)
+        if (ax) d = std::max(d, (ax->solution.x - ax->problem.x_ref).cwiseAbs().maxCoeff());
+      opt.max_deviation = 0.99 * d;
+    }
+    r.place(f, opt, out);
+    const react::Placement ref = react::place_footsteps(f, opt);
+    ASSERT_EQ(out.free_steps, ref.free_steps);
+    for (int a = 0; a < 2; ++a) {
+      ASSERT_EQ(out.axis[a].has_value(), ref.axis[a].has_value());
+      if (!ref.axis[a]) continue;
+      EXPECT_EQ(out.axis[a]->solution.x, ref.axis[a]->solution.x) << phase << " n=" << n << " axis " << a;
+      EXPECT_EQ(out.axis[a]->solution.lambda, ref.axis[a]->solution.lambda);
+      EXPECT_EQ(out.axis[a]->bounded, bound);
+      EXPECT_LE(out.axis[a]->terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+    }
+    int active = 0;
+    for (const auto& ax : out.axis)
+      if (ax)
+        for (auto act : ax->solution.active) active += act != react::Active::None;
+    EXPECT_EQ(active > 0, bound) << "the bounded shapes have an active bound";
+    for (std::size_t k = 0; k < f.steps.size(); ++k)
+      EXPECT_EQ(out.result.steps[k].position, ref.result.steps[k].position);
+  }
+}
+
+}  // namespace
+}  // namespace gaitkit
