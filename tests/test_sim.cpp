@@ -109,6 +109,40 @@ TEST(SimEstimator, StandingStillIsZeroUpToNoise) {
   EXPECT_GT(sd, 0.05);
 }
 
+// The measured ZMP (the standard formula on the two ankle wrenches) recovers the ZMP the
+// plant applied over the last tick exactly when the sensors are perfect, in single and
+// double support and during a push (the wrench is the state at t, the ZMP of [t - dt, t)).
+TEST(SimSensors, MeasuredZmpIsTheAppliedZmpWithPerfectSensors) {
+  const auto f = walk(6);
+  sim::SimConfig cfg;
+  const auto push = sim::SimPush::with_impulse(20, ss_start(f, 2) + 0.1, 0.1, 0.5, sim::Profile::Rectangle);
+  const auto log = run(f, push, cfg);
+  ASSERT_GT(log.size(), 1000u);
+  double worst = 0;
+  for (std::size_t k = 1; k < log.size(); ++k)
+    for (int a = 0; a < 2; ++a) worst = std::max(worst, std::abs(log[k].p_meas[a] - log[k - 1].p[a]));
+  EXPECT_LE(worst, 1e-9);
+}
+
+// A lifted foot's sensor reads only noise: it must not enter the measured ZMP even when
+// its f_z is positive.
+TEST(SimSensors, LiftedFootDoesNotCountInTheMeasuredZmp) {
+  sim::Wrench right, lifted;
+  right.force = {12, -3, 560};
+  right.torque = {4.2, -7.5, 0.3};
+  lifted.force = {0.4, -0.2, 2.5};  // noise on an unloaded sensor
+  lifted.torque = {0.9, 0.6, 0};
+  const Eigen::Vector3d sr(0.2, -0.09, 0.105), sl(0.4, 0.09, 0.105);
+  Eigen::Vector2d alone, both, stance;
+  ASSERT_TRUE(sim::foot_zmp(right, sr, 0.0, stance));
+  ASSERT_TRUE(sim::measured_zmp(right, sr, lifted, sl, 0.0, alone, {true, false}));
+  ASSERT_TRUE(sim::measured_zmp(right, sr, lifted, sl, 0.0, both));
+  EXPECT_EQ(alone, stance);
+  EXPECT_GT((both - stance).norm(), 1e-4) << "the lifted foot's noise would have moved it";
+  Eigen::Vector2d none;
+  EXPECT_FALSE(sim::measured_zmp(right, sr, lifted, sl, 0.0, none, {false, false}));
+}
+
 // ERRATA E12: while stepping, the feedback keeps the selector at the bound.
 TEST(SimSelector, CombinedStrategyKeepsTheSelectorAtTheBound) {
   const auto f = walk();

@@ -43,4 +43,19 @@ AxisSegment AxisSegment::truncated(double new_duration) const {
 double AxisSegment::V() const { return alpha_ * decay_ + beta_; }
 double AxisSegment::W() const { return alpha_ * decay_ - beta_; }
 
+ExactStep::ExactStep(double omega, double h)
+    : omega_(omega), h_(h), ch_(std::cosh(omega * h)), sh_(std::sinh(omega * h)) {}
+
+// (13), ERRATA E4: x = q + V cosh + W sinh with V = x0 - q(0), W = (v0 - q'(0)) / omega.
+AxisState ExactStep::operator()(const Poly& zmp, double x0, double v0) const {
+  const Poly q = lipm_particular(zmp, omega_);
+  const double V = x0 - q(0), W = (v0 - q.d1(0)) / omega_;
+  AxisState s;
+  s.p = zmp(h_);
+  s.x = q(h_) + V * ch_ + W * sh_;
+  s.v = q.d1(h_) + omega_ * (V * sh_ + W * ch_);
+  s.a = omega_ * omega_ * (s.x - s.p);
+  return s;
+}
+
 }  // namespace gaitkit::lipm

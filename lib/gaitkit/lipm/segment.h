@@ -45,4 +45,18 @@ class AxisSegment {
   double omega_ = 1, duration_ = 0, alpha_ = 0, beta_ = 0, decay_ = 1;  // decay_ = e^{-omega T}
 };
 
+/// (13) over one step of fixed length h from (x0, v0), for simulators that take many steps
+/// with the same omega: cosh(omega h) and sinh(omega h) are computed once.
+class ExactStep {
+ public:
+  ExactStep() = default;
+  ExactStep(double omega, double h);
+  double omega() const { return omega_; }
+  /// The state at local time h for the ZMP polynomial `zmp` (local time 0 at the start).
+  AxisState operator()(const Poly& zmp, double x0, double v0) const;
+
+ private:
+  double omega_ = 0, h_ = 0, ch_ = 1, sh_ = 0;
+};
+
 }  // namespace gaitkit::lipm

@@ -91,7 +91,9 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
   w.start_zmp = Eigen::Vector2d(now.axis[0].p, now.axis[1].p);
   w.com_z.clear();
   w.com_height = seg.spec.height;  // the window uses the current segment's LIPM height
-  w.document = footsteps_to_json(w);
+  // No source document: the walk's other blocks (e.g. its "qp" weights, one per free step
+  // of the walk) do not apply to the window.
+  w.document = nullptr;
   if (window_steps) {
     window_steps->clear();
     for (int i = first; i <= last; ++i) window_steps->push_back(i);
@@ -131,6 +133,7 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
   if (r.stepped) {
     // Axes whose disturbance stays within the bounds go entirely to the feedback.
     PlacementOptions popt = opt.placement;
+    popt.carry_document = false;
     for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && moves[a];
     PlacementOptions unbounded = popt;
     unbounded.max_deviation.reset();
@@ -159,7 +162,6 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
         }
       }
     }
-    win.document = footsteps_to_json(win);
     popt.use_document_bounds = true;
     const Placement moved = place_footsteps(win, popt);
     const int nw = int(r.window_steps.size());
@@ -171,8 +173,8 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
       last_delta = r.deltas[r.window_steps[i]];
     }
     for (int s = r.window_steps[nw - 1] + 1; s < int(walk.steps.size()); ++s) r.deltas[s] = last_delta;
+    // (r.walk.document stays the walk's: footsteps_to_json writes the steps from r.walk.steps)
     for (std::size_t s = 0; s < walk.steps.size(); ++s) r.walk.steps[s].position.head<2>() += r.deltas[s];
-    r.walk.document = footsteps_to_json(r.walk);
     r.placement = moved;
     r.window = win;
   }

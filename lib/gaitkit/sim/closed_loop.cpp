@@ -79,6 +79,7 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   if (!(cfg.dt > 0)) throw InputError("--dt: expected a positive control period");
   if (!(robot.mass > 0)) throw InputError("robot: mass must be positive");
   plan::Footsteps walk = walk0;
+  walk.document = nullptr;  // the working copy is re-planned often: no JSON tree to copy along
   plan::Plan plan = plan::plan_analytic(walk);
   // dt must divide the phases (the controller switches contacts on ticks)
   for (const auto& s : plan.segments()) {
@@ -128,6 +129,9 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   Polygon poly;
   std::size_t poly_segment = std::size_t(-1), poly_version = 0, plan_version = 1;
   Tick tk;
+  lipm::ExactStep step;
+  double peak_zmp_dev2 = 0;
+  auto sq = [](double d) { return d * d; };
   for (std::size_t k = 0; k < n_ticks; ++k) {
     const double t = double(k) * cfg.dt;
     const double tq = std::min(t, plan.t_end());
@@ -178,7 +182,8 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
     tk.left.torque = t_l.measure(wl_true.torque);
     tk.imu = imu.measure(Eigen::Vector3d(acc[0], acc[1], 0.0));
     Eigen::Vector2d pm = p2;
-    measured_zmp(tk.right, sensor_pos[0], tk.left, sensor_pos[1], seg.spec.zmp_start.z(), pm);
+    measured_zmp(tk.right, sensor_pos[0], tk.left, sensor_pos[1], seg.spec.zmp_start.z(), pm,
+                 {on[0] != nullptr, on[1] != nullptr});  // contacts of the current phase
 
     // --- estimator (24)-(25), ERRATA E10; ZMP disturbance (26)-(27), ERRATA E11
     tk.fext_raw = control::external_force(M, tk.imu, g, tk.right.force, tk.left.force);
@@ -200,6 +205,7 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
     }
 
     // --- reactive step
+    const std::size_t version_before = plan_version;
     const bool out = sel[0].alpha != 0 || sel[1].alpha != 0;
     if (use_stepping && out && t < plan.t_end() && seg.spec.phase != plan::Phase::Rest &&
         t - last_replan >= cfg.replan_period - 1e-12) {
@@ -253,7 +259,8 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
         ++res.replans;
       }
     }
-    const plan::PlanState id2 = plan.at(tq);  // after a re-plan the ideal state moved
+    // after a re-plan the ideal state moved
+    const plan::PlanState id2 = plan_version == version_before ? ideal : plan.at(tq);
 
     // --- feedback (6)-(9), ERRATA E1: z = p_cmd - p_ideal + p_F, u = k . [x_dis, xdot_dis, z].
     // pdot_dis = u (5) is realised exactly: over the tick the ZMP command ramps from
@@ -301,8 +308,9 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
       tk.alpha[a] = sel[a].alpha;
     }
     if (sink) sink(tk);
-    res.peak_zmp_deviation = std::max(res.peak_zmp_deviation, std::hypot(p_sat(0) - id2.axis[0].p, p_sat(1) - id2.axis[1].p));
-    const double cog_dev = std::hypot(x[0] - id2.axis[0].x, x[1] - id2.axis[1].x);
+    const double zmp_dev2 = sq(p_sat(0) - id2.axis[0].p) + sq(p_sat(1) - id2.axis[1].p);
+    if (zmp_dev2 > peak_zmp_dev2) peak_zmp_dev2 = zmp_dev2, res.peak_zmp_deviation = std::sqrt(zmp_dev2);
+    const double cog_dev = std::sqrt(sq(x[0] - id2.axis[0].x) + sq(x[1] - id2.axis[1].x));
     res.peak_cog_deviation = std::max(res.peak_cog_deviation, cog_dev);
     res.ticks = k + 1;
 
@@ -340,7 +348,8 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
         zp.c[0] = p_sat(a);
       }
       zp.c[0] -= F(a) / (M * w * w);
-      const lipm::AxisState e = lipm::AxisSegment::from_initial_state(zp, w, cfg.dt, x[a], v[a]).at(cfg.dt);
+      if (step.omega() != w) step = lipm::ExactStep(w, cfg.dt);  // (13) over one tick
+      const lipm::AxisState e = step(zp, x[a], v[a]);
       x[a] = e.x;
       v[a] = e.v;
     }

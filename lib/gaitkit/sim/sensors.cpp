@@ -20,9 +20,10 @@ bool foot_zmp(const Wrench& w, const Eigen::Vector3d& sensor, double sole_z, Eig
 }
 
 bool measured_zmp(const Wrench& right, const Eigen::Vector3d& sensor_r, const Wrench& left,
-                  const Eigen::Vector3d& sensor_l, double sole_z, Eigen::Vector2d& zmp) {
+                  const Eigen::Vector3d& sensor_l, double sole_z, Eigen::Vector2d& zmp, std::array<bool, 2> contact) {
   Eigen::Vector2d pr, pl;
-  const bool hr = foot_zmp(right, sensor_r, sole_z, pr), hl = foot_zmp(left, sensor_l, sole_z, pl);
+  const bool hr = contact[0] && foot_zmp(right, sensor_r, sole_z, pr);
+  const bool hl = contact[1] && foot_zmp(left, sensor_l, sole_z, pl);
   if (!hr && !hl) return false;
   const double fr = hr ? right.force.z() : 0, fl = hl ? left.force.z() : 0;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();

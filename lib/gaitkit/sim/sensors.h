@@ -7,8 +7,10 @@
 //   p_x,i = (-tau_y,i - f_x,i d_i) / f_z,i + s_x,i,   p_y,i = (tau_x,i - f_y,i d_i) / f_z,i + s_y,i,
 //   p = (p_R f_z,R + p_L f_z,L) / (f_z,R + f_z,L).
 #include <Eigen/Core>
-#include <deque>
+#include <algorithm>
+#include <array>
 #include <random>
+#include <vector>
 
 namespace gaitkit::sim {
 
@@ -25,9 +27,12 @@ Wrench wrench_at_sensor(const Eigen::Vector3d& f, const Eigen::Vector3d& cop, co
 /// the sole plane z = sole_z). Returns false when f_z is too small to define it.
 bool foot_zmp(const Wrench& w, const Eigen::Vector3d& sensor, double sole_z, Eigen::Vector2d& zmp);
 
-/// The ZMP of both feet together (weighted by f_z). Returns false without contact.
+/// The ZMP of both feet together (weighted by f_z) over the feet in `contact` (right,
+/// left: a lifted foot's sensor reads only noise and must not count, whatever its f_z).
+/// Returns false without contact.
 bool measured_zmp(const Wrench& right, const Eigen::Vector3d& sensor_r, const Wrench& left,
-                  const Eigen::Vector3d& sensor_l, double sole_z, Eigen::Vector2d& zmp);
+                  const Eigen::Vector3d& sensor_l, double sole_z, Eigen::Vector2d& zmp,
+                  std::array<bool, 2> contact = {true, true});
 
 struct ChannelNoise {
   double std = 0;    ///< white noise standard deviation per component
@@ -41,22 +46,25 @@ class Channel {
  public:
   using Vec = Eigen::Matrix<double, N, 1>;
   Channel(const ChannelNoise& n, double dt, std::uint64_t seed)
-      : noise_(n), delay_ticks_(std::size_t(std::llround(n.delay / dt))), rng_(seed) {}
-  /// Pushes the true value, returns the measurement of the current tick.
+      : noise_(n), ring_(std::size_t(std::llround(n.delay / dt)) + 1), rng_(seed) {}
+  /// Pushes the true value, returns the measurement of the current tick: the value pushed
+  /// delay/dt ticks ago (the first value until then).
   Vec measure(const Vec& truth) {
-    buf_.push_back(truth);
-    while (buf_.size() > delay_ticks_ + 1) buf_.pop_front();
-    Vec v = buf_.front();
+    if (pushed_ == 0) std::fill(ring_.begin(), ring_.end(), truth);
+    ring_[head_] = truth;
+    head_ = (head_ + 1) % ring_.size();  // now the oldest entry
+    ++pushed_;
+    Vec v = ring_.size() == 1 ? truth : ring_[head_];
     for (int i = 0; i < N; ++i) v(i) += noise_.bias + (noise_.std > 0 ? noise_.std * gauss_(rng_) : 0.0);
     return v;
   }
 
  private:
   ChannelNoise noise_;
-  std::size_t delay_ticks_;
+  std::vector<Vec> ring_;  ///< the last delay/dt + 1 true values (fixed size: no allocation per tick)
+  std::size_t head_ = 0, pushed_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
-  std::deque<Vec> buf_;
 };
 
 }  // namespace gaitkit::sim

@@ -48,7 +48,17 @@ Polygon Polygon::rectangle(const Eigen::Vector2d& origin, double yaw, double bx0
                origin + R * Eigen::Vector2d(bx1, by1), origin + R * Eigen::Vector2d(bx0, by1)});
 }
 
-bool Polygon::contains(const Eigen::Vector2d& p, double margin) const { return signed_distance(p) <= margin; }
+bool Polygon::inside(const Eigen::Vector2d& p) const {
+  const std::size_t n = v_.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (cross(v_[i], v_[(i + 1) % n], p) < 0) return false;
+  return true;
+}
+
+bool Polygon::contains(const Eigen::Vector2d& p, double margin) const {
+  return inside(p) || signed_distance(p) <= margin;  // (inside: no distance needed)
+}
 
 double Polygon::signed_distance(const Eigen::Vector2d& p) const {
   const std::size_t n = v_.size();
@@ -65,7 +75,7 @@ double Polygon::signed_distance(const Eigen::Vector2d& p) const {
 }
 
 Eigen::Vector2d Polygon::project(const Eigen::Vector2d& p) const {
-  if (v_.size() >= 3 && signed_distance(p) <= 0) return p;
+  if (inside(p)) return p;
   Eigen::Vector2d best = v_.empty() ? p : v_[0];
   double dmin = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < v_.size(); ++i) {

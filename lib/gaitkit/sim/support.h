@@ -16,6 +16,8 @@ class Polygon {
   /// Rectangle [bx0, bx1] x [by0, by1] in a frame at `origin` rotated by `yaw`.
   static Polygon rectangle(const Eigen::Vector2d& origin, double yaw, double bx0, double bx1, double by0, double by1);
   const std::vector<Eigen::Vector2d>& vertices() const { return v_; }
+  /// p inside or on the boundary (a proper polygon only: false with fewer than 3 vertices).
+  bool inside(const Eigen::Vector2d& p) const;
   bool contains(const Eigen::Vector2d& p, double margin = 0) const;
   /// Signed distance: negative inside (distance to the boundary), positive outside.
   double signed_distance(const Eigen::Vector2d& p) const;
