@@ -37,12 +37,15 @@ plan::Footsteps footsteps(const io::Json& j) {
 // One re-plan of 3 free steps (SS + 3 steps, 3.1 s window): layout, chain (14) and the
 // QP (21) for x and y.
 static void BM_Replan3Steps(benchmark::State& state) {
-  const plan::Footsteps f = footsteps(walk_json(4, "single"));
+  plan::Footsteps f = footsteps(walk_json(4, "single"));
   react::PlacementOptions opt;
   opt.carry_document = false;  // a controller's loop: nothing is written out
   react::Replanner replanner;  // workspace and result reused: no allocation after the first call
   react::Placement p;
+  int k = 0;
   for (auto _ : state) {
+    // as in a controller, the remaining time of the current phase changes every re-plan
+    f.timing.first = 0.6 - 1e-3 * (k++ % 400);
     replanner.place(f, opt, p);
     benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
     benchmark::DoNotOptimize(p.axis[1]->solution.x.data());

@@ -1,6 +1,6 @@
 // A controller's re-plan loop (react::Replanner) performs no heap allocation once its
-// workspace is warm, and gives exactly place_footsteps' answer. This executable replaces
-// the global operator new to count allocations (hence a test file of its own).
+// workspace is warm, and gives exactly place_footsteps' answer. This executable interposes
+// malloc to count allocations (hence a test file of its own).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,17 +10,43 @@
 #include "gaitkit/react/placement.h"
 #include "support/plans.h"
 
+// Every heap allocation goes through malloc/calloc/realloc (operator new and Eigen's
+// aligned allocator included): the executable interposes them to count the calls. Under
+// AddressSanitizer, which owns these symbols, the count is not available.
+#if defined(__SANITIZE_ADDRESS__)
+#define GAITKIT_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GAITKIT_COUNT_MALLOC 0
+#endif
+#endif
+#ifndef GAITKIT_COUNT_MALLOC
+#define GAITKIT_COUNT_MALLOC 1
+#endif
+
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t n) {
+#if GAITKIT_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t n, std::size_t m) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+}
+#endif
 
 namespace gaitkit {
 namespace {
@@ -32,26 +58,35 @@ plan::Footsteps single_walk(int n) {
 }
 
 TEST(ReplanAlloc, WarmReplannerDoesNotAllocate) {
+  if (!GAITKIT_COUNT_MALLOC) GTEST_SKIP() << "malloc is owned by AddressSanitizer in this build: allocations not counted";
   const plan::Footsteps f = single_walk(4);
   react::PlacementOptions opt;
   opt.carry_document = false;
   react::Replanner r;
   react::Placement out;
   r.place(f, opt, out);  // warm-up: sizes the workspace and the result
+  plan::Footsteps g = f;
   const long before = g_allocations.load();
-  for (int k = 0; k < 10; ++k) r.place(f, opt, out);
+  for (int k = 0; k < 10; ++k) {
+    g.timing.first = 0.6 - 0.01 * k;  // the current phase's remaining time changes
+    r.place(g, opt, out);
+  }
   EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10 warm re-plans";
 }
 
 TEST(ReplanAlloc, ReplannerEqualsOneShotAcrossShapes) {
-  // Reusing one workspace over documents of different shapes (3, 5, 4 free steps, single
+  // Reusing one workspace over documents of different shapes (3, 4, 4 free steps, single
   // and double starts, bounded or not) gives bit-identical results to a fresh solve.
   react::Replanner r;
   react::Placement out;
-  for (const auto& [n, phase, bound] : std::vector<std::tuple<int, std::string, bool>>{
-           {4, "single", false}, {6, "double", true}, {5, "single", true}, {4, "single", false}}) {
+  // (the last two differ from the first only in the current phase's remaining time: the
+  // cached transitions of the changed segment must be recomputed)
+  for (const auto& [n, phase, bound, first] : std::vector<std::tuple<int, std::string, bool, double>>{
+           {4, "single", false, 0}, {6, "double", true, 0}, {5, "single", true, 0}, {4, "single", false, 0},
+           {4, "single", false, 0.45}, {4, "single", false, 0.3}}) {
     io::Json j = test::walk_json(n, phase);
     j["start"]["com"] = {{"x", {0.02, 0.3}}, {"y", {0.03, -0.12}}};
+    if (first > 0) j["timing"]["first"] = first;
     const plan::Footsteps f = test::footsteps(j);
     react::PlacementOptions opt;
     opt.axes = {true, n != 5};  // one shape with y switched off

@@ -739,6 +739,18 @@ struct Setup {
   int pole_offset = -1;                      ///< index of the first pole parameter (-1: none)
 };
 
+// set_shape for a setup whose trajectories are all ShapedTraj<P, Model>.
+template <int P, class Model>
+void shape_all_as(Setup<P>& s) {
+  s.set_shape = [&s](PoleShape sh) {
+    for (auto& t : s.trajs) {
+      auto* m = static_cast<ShapedTraj<P, Model>*>(t.get());
+      m->model.shape = sh;
+      m->invalidate();
+    }
+  };
+}
+
 template <int P>
 struct Outcome {
   Solved<P> final;
@@ -1321,13 +1333,7 @@ FitResult fit_poles(const std::vector<Log>& logs, const FitOptions& opt) {
   s.bounds = {{std::log(1e-3), std::log(1e-3), std::log(1e-3)}, {pmax, pmax, pmax}};
   s.max_starts = 4;
   s.pole_offset = 0;
-  s.set_shape = [&s](PoleShape sh) {
-    for (auto& t : s.trajs) {
-      auto* m = static_cast<ShapedTraj<3, PolesModel>*>(t.get());
-      m->model.shape = sh;
-      m->invalidate();
-    }
-  };
+  shape_all_as<3, PolesModel>(s);
   res.loss = opt.loss;
   Outcome<3> o = run_stages<3>(s, opt, res.logs, "poles");
   finish<3>(res, o, s, false, true, false, excited, gains.front(), opt, s.times);
@@ -1559,13 +1565,7 @@ FitResult fit_joint(const std::vector<Log>& logs, const FitOptions& opt) {
     for (const auto& st : pole_starts<4>({}, omegas.front(), 1, {std::log(g), 0, 0, 0}, opt)) s.starts.push_back(st);
   s.max_starts = 4;
   s.pole_offset = 1;
-  s.set_shape = [&s](PoleShape sh) {
-    for (auto& t : s.trajs) {
-      auto* m = static_cast<ShapedTraj<4, JointModel>*>(t.get());
-      m->model.shape = sh;
-      m->invalidate();
-    }
-  };
+  shape_all_as<4, JointModel>(s);
   res.loss = opt.loss;
   Outcome<4> o = run_stages<4>(s, opt, res.logs, "joint");
   finish<4>(res, o, s, true, true, excited, excited, gains.front(), opt, s.times);

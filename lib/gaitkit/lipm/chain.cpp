@@ -13,12 +13,29 @@ Chain chain(const std::vector<SegmentTiming>& segments) {
   return c;
 }
 
-void chain_into(const std::vector<SegmentTiming>& segments, Chain& c) {
+void chain_into(const std::vector<SegmentTiming>& segments, Chain& c, ChainCache* cache) {
   const int m = int(segments.size());
   c.B_hat.setZero(2, 2 * (m + 1));
+  if (cache) {
+    cache->timing.resize(std::size_t(m), SegmentTiming{-1, -1});
+    cache->transition.resize(std::size_t(m));
+  }
   Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
   for (int j = m - 1; j >= 0; --j) {
-    const Transition t = transition(segments[j].omega, segments[j].duration);  // ERRATA E5
+    const SegmentTiming& sj = segments[std::size_t(j)];
+    Transition fresh;
+    const Transition* tp = &fresh;
+    if (cache) {
+      SegmentTiming& ct = cache->timing[std::size_t(j)];
+      if (ct.omega != sj.omega || ct.duration != sj.duration) {
+        cache->transition[std::size_t(j)] = transition(sj.omega, sj.duration);  // ERRATA E5
+        ct = sj;
+      }
+      tp = &cache->transition[std::size_t(j)];
+    } else {
+      fresh = transition(sj.omega, sj.duration);  // ERRATA E5
+    }
+    const Transition& t = *tp;
     c.B_hat.block<2, 2>(0, 2 * (j + 1)) += S * t.B2;
     c.B_hat.block<2, 2>(0, 2 * j) += S * t.B1;
     S = S * t.A;

@@ -5,6 +5,8 @@
 // The A^(j) do not commute when omega changes between segments (ERRATA E3): the products
 // are accumulated from the last segment backwards, in order.
 #include <Eigen/Core>
+
+#include "gaitkit/lipm/transition.h"
 #include <vector>
 
 namespace gaitkit::lipm {
@@ -20,7 +22,16 @@ struct Chain {
 
 /// (14) with the transitions of ERRATA E5.
 Chain chain(const std::vector<SegmentTiming>& segments);
-/// The same into `out` (B_hat's storage is reused when the size is unchanged).
-void chain_into(const std::vector<SegmentTiming>& segments, Chain& out);
+/// The transitions of the last chain_into call, reused for the segments whose omega and
+/// duration are bit-identical (a re-planning loop: only the current segment's remaining
+/// time changes between two re-plans).
+struct ChainCache {
+  std::vector<SegmentTiming> timing;
+  std::vector<Transition> transition;
+};
+
+/// The same into `out` (B_hat's storage is reused when the size is unchanged); with a
+/// cache, transitions of unchanged segments are not recomputed.
+void chain_into(const std::vector<SegmentTiming>& segments, Chain& out, ChainCache* cache = nullptr);
 
 }  // namespace gaitkit::lipm

@@ -122,7 +122,7 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     timing_.push_back({s.omega, s.duration});
     S += s.omega * s.duration;
   }
-  lipm::chain_into(timing_, chain_);  // (14)
+  lipm::chain_into(timing_, chain_, &chain_cache_);  // (14)
   const lipm::Chain& ch = chain_;
   const plan::ComState X1 = plan::initial_com(f, segs_);
   const double w_last = segs_.back().omega;

@@ -73,6 +73,7 @@ class Replanner {
  private:
   std::vector<plan::SegmentSpec> segs_;
   std::vector<lipm::SegmentTiming> timing_;
+  lipm::ChainCache chain_cache_;  ///< transitions of the previous re-plan (most segments recur)
   lipm::Chain chain_;
   std::vector<int> owner_, column_;
   std::vector<double> weights_;

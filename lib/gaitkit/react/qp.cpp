@@ -82,8 +82,9 @@ void solve_equality_qp(const QpProblem& p, QpSolution& s) {
     Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
     Eigen::Vector2d b = -p.N.head<2>();
     for (int i = 0; i < n; ++i) {
-      S.noalias() += p.M.col(i) * p.M.col(i).transpose() / p.q(i);
-      b.noalias() += p.M.col(i) * p.x_ref(i);
+      const Eigen::Vector2d m = p.M.col(i);  // fixed size: the outer product needs no temporary
+      S.noalias() += m * m.transpose() / p.q(i);
+      b += m * p.x_ref(i);
     }
     const Eigen::Vector2d lambda = solve_spd2(S, b, "foot-placement QP");
     s.lambda = lambda;
