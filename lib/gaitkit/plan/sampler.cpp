@@ -36,6 +36,7 @@ void Sampler::enter(std::size_t seg, double tau) {
   rs_ = 1.0 / ru_;
   since_sync_ = 0;
   next_boundary_ = s.t_end() - kGridTol * dt_;
+  dz_rate_ = (s.spec.com_z_end - s.spec.com_z_start) / s.spec.duration;
 }
 
 bool Sampler::next(PlanState& out) {
@@ -70,7 +71,7 @@ bool Sampler::next(PlanState& out) {
     st.v = q.d1(tau) + w * (hu - hs);
     st.a = w2 * (st.x - st.p);
   }
-  out.com_z = s.spec.com_z_start + (s.spec.com_z_end - s.spec.com_z_start) * (tau / s.spec.duration);
+  out.com_z = s.spec.com_z_start + dz_rate_ * tau;
   ++k_;
   return true;
 }

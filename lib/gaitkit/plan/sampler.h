@@ -31,6 +31,7 @@ class Sampler {
   std::size_t grid_last_ = 0;
   // recurrence state of the current segment
   double eu_ = 0, es_ = 0, ru_ = 1, rs_ = 1, next_boundary_ = 0;
+  double dz_rate_ = 0;  ///< COG height slope of the segment, m/s
   int since_sync_ = 0;
 };
 
