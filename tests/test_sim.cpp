@@ -26,7 +26,8 @@ plan::Footsteps walk(int n = 10) {
 
 // Time of the single support on step k.
 double ss_start(const plan::Footsteps& f, int k) {
-  for (const auto& s : plan::plan_analytic(f).segments())
+  const plan::Plan p = plan::plan_analytic(f);  // (a range-for over a temporary's member dangles)
+  for (const auto& s : p.segments())
     if (s.spec.phase == plan::Phase::SS && s.spec.step == k) return s.t_start;
   return -1;
 }

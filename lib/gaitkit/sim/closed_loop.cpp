@@ -136,7 +136,7 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
     const double t = double(k) * cfg.dt;
     const double tq = std::min(t, plan.t_end());
     const plan::PlanState ideal = plan.at(tq);
-    const plan::Segment& seg = plan.segments()[ideal.segment];
+    const plan::Segment& seg = plan.segments()[ideal.segment];  // valid until a re-plan below
     const double w = seg.spec.omega;
     // the support polygon changes only with the segment or a re-plan
     if (ideal.segment != poly_segment || plan_version != poly_version) {
@@ -283,8 +283,10 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
 
     // --- log
     tk.t = t;
-    tk.phase = seg.spec.phase;
-    tk.step = seg.spec.step;
+    // (`seg` refers into the plan before a re-plan of this tick: the current plan's segment)
+    const plan::Segment& seg_now = plan.segments()[id2.segment];
+    tk.phase = seg_now.spec.phase;
+    tk.step = seg_now.spec.step;
     tk.push = F;
     tk.target_step = -1;
     for (std::size_t s = 0; s < walk.steps.size(); ++s)
