@@ -3,6 +3,7 @@
 #include <quadmath.h>
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "gaitkit/io/error.h"
@@ -240,6 +241,42 @@ TEST(PlacementE9, AgreesWithQuadPrecisionReference) {
     const auto pl = react::place_footsteps(f, opt);
     const auto ref = quad_reference(f, w);
     for (int i = 0; i < n - 1; ++i) EXPECT_NEAR(pl.axis[0]->solution.x(i), ref[i], 1e-9) << "n " << n << " i " << i;
+  }
+}
+
+// ERRATA E9 with a COG height that changes along the window (omega differs between the
+// last segments): the printed L = [[e^-S, e^-S/w], [1, -1/w]] with the last omega leaves
+// the growing mode in its second row; the split along the singular directions of Ahat
+// keeps cond(L M) ~ 1 and the answer at the quad-precision one.
+TEST(PlacementE9, VaryingComHeightAgreesWithQuadPrecisionReference) {
+  for (int n : {5, 6}) {
+    io::Json j = single_walk(n, 0.3, 0.05);
+    const int boundaries = 1 + 2 * (n - 1) + 1;
+    std::vector<double> z(std::size_t(boundaries), 0.8);
+    z.back() = 0.82;  // the last segment a little higher: omega changes at its start
+    j.erase("com_height");
+    j["com_z"] = z;
+    const auto f = test::footsteps(j);
+    const std::vector<double> w(std::size_t(n - 1), 1.0);
+    react::PlacementOptions opt;
+    opt.axes = {true, false};
+    const auto pl = react::place_footsteps(f, opt);
+    const auto& ax = *pl.axis[0];
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(ax.problem.M);
+    EXPECT_LT(svd.singularValues()(0) / svd.singularValues()(1), 10.0) << "cond(L M), n " << n;
+    // the printed L (last omega) on the same unscaled rows
+    const auto segs = plan::layout(f);
+    double S = 0;
+    for (const auto& sg : segs) S += sg.omega * sg.duration;
+    const double wl = segs.back().omega;
+    Eigen::Matrix2d printed;
+    printed << std::exp(-S), std::exp(-S) / wl, 1.0, -1.0 / wl;
+    const Eigen::MatrixXd M_printed = printed * ax.scaling.inverse() * ax.problem.M;
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd_p(M_printed);
+    EXPECT_GT(svd_p.singularValues()(0) / svd_p.singularValues()(1), 100.0) << "printed L, n " << n;
+    const auto ref = quad_reference(f, w);
+    for (int i = 0; i < n - 1; ++i) EXPECT_NEAR(ax.solution.x(i), ref[std::size_t(i)], 1e-9) << "n " << n << " i " << i;
+    EXPECT_LE(ax.terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
   }
 }
 

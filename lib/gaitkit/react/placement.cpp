@@ -1,5 +1,7 @@
 #include "gaitkit/react/placement.h"
 
+#include <Eigen/SVD>
+
 #include <cmath>
 
 
@@ -117,17 +119,21 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
   plan::layout_into(f, segs_);
   boundary_owners(segs_, owner_);
   timing_.clear();
-  double S = 0;
-  for (const auto& s : segs_) {
-    timing_.push_back({s.omega, s.duration});
-    S += s.omega * s.duration;
-  }
+  for (const auto& s : segs_) timing_.push_back({s.omega, s.duration});
   lipm::chain_into(timing_, chain_, &chain_cache_);  // (14)
   const lipm::Chain& ch = chain_;
   const plan::ComState X1 = plan::initial_com(f, segs_);
-  const double w_last = segs_.back().omega;
-  Eigen::Matrix2d L;  // ERRATA E9
-  L << std::exp(-S), std::exp(-S) / w_last, 1.0, -1.0 / w_last;
+  // ERRATA E9: split the terminal rows into the growing and the bounded part of the
+  // propagation. The printed L = [[e^{-S}, e^{-S}/w], [1, -1/w]] is that split for one
+  // omega; when omega changes along the window (com_z), the growth leaves the earlier
+  // segments along a direction other than [1, w_last], and the "stable" row [1, -1/w_last]
+  // keeps a multiple of e^S (cond(L M) up to 1e8, found by the property tests). The
+  // growing direction is that of Ahat: L = [u1^T / sigma1; u2^T] with Ahat = U Sigma V^T
+  // (for one omega, the printed L up to row scaling and O(e^{-2S})).
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(ch.A_hat, Eigen::ComputeFullU);
+  Eigen::Matrix2d L;
+  L.row(0) = svd.matrixU().col(0).transpose() / svd.singularValues()(0);
+  L.row(1) = svd.matrixU().col(1).transpose();
 
   out.free_steps.resize(std::size_t(n));
   column_.assign(f.steps.size(), -1);

@@ -9,9 +9,10 @@
 // The terminal condition is folded into the constraint (ERRATA E7):
 //   M = Bhat_free K - E,  N = Xc - Ahat X(T_1) - Bhat_fixed P_fixed - Bhat_free P_offset,
 // E picking the last free foot, Xc = [0, 0] (COG over the last foot: the paper) or
-// [(R x_end)_axis, 0] (over the last ZMP point). Both rows are then scaled by
-// L = [[e^{-S}, e^{-S}/w], [1, -1/w]] (S = sum omega_j T_j, w the last omega): unstable /
-// stable split with the same solution and cond ~ 1 (ERRATA E9).
+// [(R x_end)_axis, 0] (over the last ZMP point). Both rows are then scaled by L, the
+// unstable / stable split of ERRATA E9 with the same solution and cond ~ 1: for one omega
+// L = [[e^{-S}, e^{-S}/w], [1, -1/w]] (S = sum omega_j T_j) up to row scaling; in general
+// (com_z varying along the window) L = [u1^T / sigma1; u2^T] from the SVD of Ahat.
 #include <array>
 #include <optional>
 #include <vector>
