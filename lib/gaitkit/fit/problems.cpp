@@ -684,6 +684,31 @@ void fill_push(LogReport& r, const PushDetection& p) {
   r.push_threshold = p.threshold;
 }
 
+// The report of one log: its extent, model and the push found in it (the signal is a
+// force in N in every case of log_push); a note when there is none.
+LogReport log_report(const Log& log, const LogContext& ctx, const std::vector<double>* raw, const FitOptions& opt,
+                     std::vector<std::string>& notes, bool& any_push) {
+  LogReport r;
+  r.source = log.source;
+  r.samples = log.rows;
+  r.duration = log.t(log.rows - 1) - log.t(0);
+  r.dt = ctx.dt[0];
+  r.model_source = ctx.source;
+  r.omega = ctx.omega_nominal;
+  std::string what;
+  const PushDetection pd = log_push(log, &ctx, raw, opt, what);
+  fill_push(r, pd);
+  if (pd.detected) {
+    any_push = true;
+  } else {
+    std::ostringstream n;
+    n << log.source << ": no push detected in the " << what << " (peak of the 50 ms mean " << pd.peak
+      << " N <= threshold " << pd.threshold << " N)";
+    notes.push_back(n.str());
+  }
+  return r;
+}
+
 template <int P>
 void fill_curves(const Trajs<P>& trajs, const double* th, std::vector<LogReport>& reports,
                  const std::vector<std::vector<double>>& times) {
@@ -1290,26 +1315,9 @@ FitResult fit_poles(const std::vector<Log>& logs, const FitOptions& opt) {
     s.trajs.push_back(std::move(t));
     s.times.push_back(times);
 
-    LogReport r;
-    r.source = log.source;
-    r.samples = log.rows;
-    r.duration = log.t(log.rows - 1) - log.t(0);
-    r.dt = ctx.dt[0];
-    r.model_source = ctx.source;
-    r.omega = ctx.omega_nominal;
-    std::string what;
     std::vector<double> raw;
     if (sensors_usable(log)) raw = raw_external_force(log, ctx, who);
-    const PushDetection pd = log_push(log, &ctx, raw.empty() ? nullptr : &raw, opt, what);
-    fill_push(r, pd);
-    if (pd.detected) any_push = true;
-    else {
-      std::ostringstream n;
-      n << log.source << ": no push detected in the " << what << " (peak of the 50 ms mean " << pd.peak
-        << " <= threshold " << pd.threshold << ")";
-      res.notes.push_back(n.str());
-    }
-    res.logs.push_back(r);
+    res.logs.push_back(log_report(log, ctx, raw.empty() ? nullptr : &raw, opt, res.notes, any_push));
   }
   const bool excited = any_push || !opt.require_push;
   if (!excited) res.notes.push_back("poles: no push in any log: the disturbance feedback is not excited, the poles are not identified");
@@ -1522,24 +1530,7 @@ FitResult fit_joint(const std::vector<Log>& logs, const FitOptions& opt) {
     s.times.push_back(times);
     s.trajs.push_back(std::move(t));
 
-    LogReport r;
-    r.source = log.source;
-    r.samples = log.rows;
-    r.duration = log.t(log.rows - 1) - log.t(0);
-    r.dt = ctx.dt[0];
-    r.model_source = ctx.source;
-    r.omega = ctx.omega_nominal;
-    std::string what;
-    const PushDetection pd = log_push(log, &ctx, &raw, opt, what);
-    fill_push(r, pd);
-    if (pd.detected) any_push = true;
-    else {
-      std::ostringstream n;
-      n << log.source << ": no push detected in the " << what << " (peak of the 50 ms mean " << pd.peak
-        << " N <= threshold " << pd.threshold << " N)";
-      res.notes.push_back(n.str());
-    }
-    res.logs.push_back(r);
+    res.logs.push_back(log_report(log, ctx, &raw, opt, res.notes, any_push));
   }
   if (first_targets.zmp_cmd || first_targets.zmp)
     res.channels.push_back({first_targets.zmp_cmd ? "zmp_cmd_x" : "zmp_x", "m"}),
