@@ -1177,23 +1177,21 @@ void disturbance(const Log& log, const std::string& who, std::vector<double>& xd
   const Sig X[2] = {Sig::xdis_x, Sig::xdis_y}, V[2] = {Sig::xdotdis_x, Sig::xdotdis_y};
   const Sig C[2] = {Sig::com_x, Sig::com_y}, CV[2] = {Sig::com_vx, Sig::com_vy};
   const Sig I[2] = {Sig::ideal_com_x, Sig::ideal_com_y}, IV[2] = {Sig::ideal_com_vx, Sig::ideal_com_vy};
+  // x_dis (or xdot_dis) of axis a: the mapped column, else COG (velocity) minus the ideal one
+  auto one_axis = [&](std::vector<double>& out, int a, Sig direct, Sig actual, Sig ideal, const char* name,
+                         const char* what, const char* hint) {
+    if (log.has(direct)) {
+      const auto& x = log.require(direct, who);
+      for (std::size_t k = 0; k < n; ++k) out[2 * k + std::size_t(a)] = x[k];
+      return;
+    }
+    const auto& x = log.require(actual, who + " (" + name + " = " + what + "; or map " + hint + ")");
+    const auto& i = log.require(ideal, who + " (" + name + " = " + what + ")");
+    for (std::size_t k = 0; k < n; ++k) out[2 * k + std::size_t(a)] = x[k] - i[k];
+  };
   for (int a = 0; a < 2; ++a) {
-    if (log.has(X[a])) {
-      const auto& x = log.require(X[a], who);
-      for (std::size_t k = 0; k < n; ++k) xd[2 * k + std::size_t(a)] = x[k];
-    } else {
-      const auto& x = log.require(C[a], who + " (x_dis = COG - ideal COG; or map xdis_*)");
-      const auto& i = log.require(I[a], who + " (x_dis = COG - ideal COG)");
-      for (std::size_t k = 0; k < n; ++k) xd[2 * k + std::size_t(a)] = x[k] - i[k];
-    }
-    if (log.has(V[a])) {
-      const auto& v = log.require(V[a], who);
-      for (std::size_t k = 0; k < n; ++k) vd[2 * k + std::size_t(a)] = v[k];
-    } else {
-      const auto& v = log.require(CV[a], who + " (xdot_dis = COG velocity - ideal; or map xdotdis_*)");
-      const auto& i = log.require(IV[a], who + " (xdot_dis = COG velocity - ideal)");
-      for (std::size_t k = 0; k < n; ++k) vd[2 * k + std::size_t(a)] = v[k] - i[k];
-    }
+    one_axis(xd, a, X[a], C[a], I[a], "x_dis", "COG - ideal COG", "xdis_*");
+    one_axis(vd, a, V[a], CV[a], IV[a], "xdot_dis", "COG velocity - ideal", "xdotdis_*");
   }
 }
 

@@ -16,26 +16,19 @@ Chain chain(const std::vector<SegmentTiming>& segments) {
 void chain_into(const std::vector<SegmentTiming>& segments, Chain& c, ChainCache* cache) {
   const int m = int(segments.size());
   c.B_hat.setZero(2, 2 * (m + 1));
-  if (cache) {
-    cache->timing.resize(std::size_t(m), SegmentTiming{-1, -1});
-    cache->transition.resize(std::size_t(m));
-  }
+  ChainCache local;  // without a cache: one that starts empty
+  ChainCache& cc = cache ? *cache : local;
+  cc.timing.resize(std::size_t(m), SegmentTiming{-1, -1});  // (never equal to a real segment)
+  cc.transition.resize(std::size_t(m));
   Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
   for (int j = m - 1; j >= 0; --j) {
     const SegmentTiming& sj = segments[std::size_t(j)];
-    Transition fresh;
-    const Transition* tp = &fresh;
-    if (cache) {
-      SegmentTiming& ct = cache->timing[std::size_t(j)];
-      if (ct.omega != sj.omega || ct.duration != sj.duration) {
-        cache->transition[std::size_t(j)] = transition(sj.omega, sj.duration);  // ERRATA E5
-        ct = sj;
-      }
-      tp = &cache->transition[std::size_t(j)];
-    } else {
-      fresh = transition(sj.omega, sj.duration);  // ERRATA E5
+    SegmentTiming& cached = cc.timing[std::size_t(j)];
+    if (cached.omega != sj.omega || cached.duration != sj.duration) {
+      cc.transition[std::size_t(j)] = transition(sj.omega, sj.duration);  // ERRATA E5
+      cached = sj;
     }
-    const Transition& t = *tp;
+    const Transition& t = cc.transition[std::size_t(j)];
     c.B_hat.block<2, 2>(0, 2 * (j + 1)) += S * t.B2;
     c.B_hat.block<2, 2>(0, 2 * j) += S * t.B1;
     S = S * t.A;

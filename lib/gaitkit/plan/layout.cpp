@@ -50,10 +50,8 @@ class Builder {
   /// DS onto foot k then SS on it, for k in [from, to].
   void walk(std::size_t from, std::size_t to) {
     for (std::size_t k = from; k <= to; ++k) {
-      const Step& st = f_.steps[k];
-      const Eigen::Matrix3d R = yaw_rotation(st.yaw);  // (15)-(16), as foot_zmp, one rotation per foot
-      add(Phase::DS, int(k), ds(k), st.position + R * f_.zmp_ini);
-      add(Phase::SS, int(k), ss(k), st.position + R * f_.zmp_end);
+      add(Phase::DS, int(k), ds(k), foot_zmp(f_, k, true));
+      add(Phase::SS, int(k), ss(k), foot_zmp(f_, k, false));
     }
   }
 

@@ -9,10 +9,16 @@ namespace gaitkit::react {
 
 const char* to_string(Terminal t) { return t == Terminal::Foot ? "foot" : "zmp"; }
 
-std::vector<int> free_steps(const plan::Footsteps& f) {  // ERRATA E6
-  const int first = f.phase == plan::StartPhase::Double ? 2 : 1;
+namespace {
+
+// ERRATA E6: the free steps are those after the stance foot (single) or both feet (double).
+int first_free_step(const plan::Footsteps& f) { return f.phase == plan::StartPhase::Double ? 2 : 1; }
+
+}  // namespace
+
+std::vector<int> free_steps(const plan::Footsteps& f) {
   std::vector<int> out;
-  for (int k = first; k < int(f.steps.size()); ++k) out.push_back(k);
+  for (int k = first_free_step(f); k < int(f.steps.size()); ++k) out.push_back(k);
   return out;
 }
 
@@ -54,31 +60,25 @@ void placement_weights(const plan::Footsteps& f, const PlacementOptions& opt, in
 bool placement_bounds(const plan::Footsteps& f, const PlacementOptions& opt, const std::vector<int>& free, int a,
                       QpProblem& prob) {
   const int n = int(free.size());
+  auto bound_of = [&](int i) -> const auto& { return f.steps[std::size_t(free[std::size_t(i)])].bounds[std::size_t(a)]; };
   bool any = opt.max_deviation.has_value();
-  for (int i = 0; i < n && !any; ++i)
-    any = opt.use_document_bounds && f.steps[std::size_t(free[std::size_t(i)])].bounds[std::size_t(a)];
+  for (int i = 0; i < n && !any; ++i) any = opt.use_document_bounds && bound_of(i);
   if (!any) return false;  // (no allocation on the unbounded path)
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(n, -INFINITY), hi = Eigen::VectorXd::Constant(n, INFINITY);
+  prob.lo = Eigen::VectorXd::Constant(n, -INFINITY);
+  prob.hi = Eigen::VectorXd::Constant(n, INFINITY);
   for (int i = 0; i < n; ++i) {
-    const auto& bound = f.steps[std::size_t(free[std::size_t(i)])].bounds[std::size_t(a)];
     if (opt.max_deviation) {
-      lo(i) = prob.x_ref(i) - *opt.max_deviation;
-      hi(i) = prob.x_ref(i) + *opt.max_deviation;
-      any = true;
+      prob.lo(i) = prob.x_ref(i) - *opt.max_deviation;
+      prob.hi(i) = prob.x_ref(i) + *opt.max_deviation;
     }
-    if (opt.use_document_bounds && bound) {
-      lo(i) = std::max(lo(i), (*bound)[0]);
-      hi(i) = std::min(hi(i), (*bound)[1]);
-      any = true;
+    if (opt.use_document_bounds && bound_of(i)) {
+      prob.lo(i) = std::max(prob.lo(i), (*bound_of(i))[0]);
+      prob.hi(i) = std::min(prob.hi(i), (*bound_of(i))[1]);
     }
-    if (lo(i) > hi(i))
+    if (prob.lo(i) > prob.hi(i))
       throw NumericalError("infeasible bounds on step " + std::to_string(free[std::size_t(i)]) + ": empty interval");
   }
-  if (any) {
-    prob.lo = std::move(lo);
-    prob.hi = std::move(hi);
-  }
-  return any;
+  return true;
 }
 
 // Everything of a Footsteps but its source document.
@@ -109,7 +109,7 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
   if (f.phase == plan::StartPhase::Rest)
     io::fail(f.source, io::Json::json_pointer("/start/phase"),
              "foot placement needs a \"single\" or \"double\" start (the current state), got \"rest\"");
-  const int first = f.phase == plan::StartPhase::Double ? 2 : 1;  // ERRATA E6
+  const int first = first_free_step(f);
   const int n = int(f.steps.size()) - first;
   if (n < 2)
     throw NumericalError("foot-placement QP needs at least two free steps, got " + std::to_string(std::max(n, 0)) +
@@ -148,6 +148,8 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     copy_without_document(f, out.result);
 
   const std::size_t nb = segs_.size() + 1;  // boundaries
+  // the column of M of the free foot owning boundary b (-1: a fixed boundary)
+  auto column_of = [&](std::size_t b) { return owner_[b] >= 0 ? column_[std::size_t(owner_[b])] : -1; };
   const int last = n - 1;
   for (int a = 0; a < 2; ++a) {
     if (!opt.axes[std::size_t(a)]) {
@@ -163,9 +165,8 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     double xc = 0;
     for (std::size_t b = 0; b < nb; ++b) {
       const double value = b < segs_.size() ? segs_[b].zmp_start(a) : segs_.back().zmp_end(a);
-      const int owner = owner_[b];
-      const int col = owner >= 0 ? column_[std::size_t(owner)] : -1;
-      const double offset = col >= 0 ? value - f.steps[std::size_t(owner)].position(a) : value;  // (R x)_axis
+      const int col = column_of(b);
+      const double offset = col >= 0 ? value - f.steps[std::size_t(owner_[b])].position(a) : value;  // (R x)_axis
       if (col >= 0) ap.problem.M.col(col) += ch.B_hat.col(Eigen::Index(2 * b));
       BP0 += ch.B_hat.col(Eigen::Index(2 * b)) * offset;
       if (b + 1 == nb && opt.terminal == Terminal::Zmp) xc = offset;
@@ -192,11 +193,8 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     for (int i = 0; i < n; ++i) out.result.steps[std::size_t(first + i)].position(a) = ap.solution.x(i);
     // terminal residual through (14) in unscaled units: X(T_{m+1}) = Ahat X1 + Bhat P
     Eigen::Vector2d XT = ch.A_hat * X1[std::size_t(a)] + BP0;
-    for (std::size_t b = 0; b < nb; ++b) {
-      const int owner = owner_[b];
-      const int col = owner >= 0 ? column_[std::size_t(owner)] : -1;
-      if (col >= 0) XT += ch.B_hat.col(Eigen::Index(2 * b)) * ap.solution.x(col);
-    }
+    for (std::size_t b = 0; b < nb; ++b)
+      if (const int col = column_of(b); col >= 0) XT += ch.B_hat.col(Eigen::Index(2 * b)) * ap.solution.x(col);
     ap.terminal_residual = XT - Eigen::Vector2d(ap.solution.x(last) + xc, 0.0);
   }
 }

@@ -25,24 +25,25 @@ void check_shapes(const QpProblem& p) {
     if (!(p.q(i) > 0)) throw std::invalid_argument("QP: weights must be positive");
 }
 
-// Solves S y = b for the small symmetric PSD S, throwing when it is singular (fixed-size
-// 2 x 2 for the two terminal rows: no allocation).
-template <class Matrix, class Vector>
-Vector solve_spd(const Matrix& S, const Vector& b, const char* what) {
-  Eigen::FullPivLU<Matrix> lu(S);
+[[noreturn]] void throw_singular(const char* what) {
+  throw NumericalError(std::string(what) + ": M Q^-1 M^T is singular (at least two free steps are needed, ERRATA E7)");
+}
+
+// Solves S y = b for the small symmetric PSD S, throwing when it is singular.
+Eigen::VectorXd solve_spd(const Eigen::MatrixXd& S, const Eigen::VectorXd& b, const char* what) {
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(S);
   const double scale = S.cwiseAbs().maxCoeff();
   lu.setThreshold(1e-13);
-  if (!(scale > 0) || lu.rank() < S.rows())
-    throw NumericalError(std::string(what) + ": M Q^-1 M^T is singular (at least two free steps are needed, ERRATA E7)");
+  if (!(scale > 0) || lu.rank() < S.rows()) throw_singular(what);
   return lu.solve(b);
 }
 
-// The 2 x 2 case in closed form (S is well conditioned after the scaling of ERRATA E9).
+// The 2 x 2 case in closed form, no allocation (S is well conditioned after the scaling of
+// ERRATA E9).
 Eigen::Vector2d solve_spd2(const Eigen::Matrix2d& S, const Eigen::Vector2d& b, const char* what) {
   const double scale = S.cwiseAbs().maxCoeff();
   const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-  if (!(scale > 0) || !(std::abs(det) > 1e-13 * scale * scale))
-    throw NumericalError(std::string(what) + ": M Q^-1 M^T is singular (at least two free steps are needed, ERRATA E7)");
+  if (!(scale > 0) || !(std::abs(det) > 1e-13 * scale * scale)) throw_singular(what);
   return Eigen::Vector2d(S(1, 1) * b(0) - S(0, 1) * b(1), S(0, 0) * b(1) - S(1, 0) * b(0)) / det;
 }
 

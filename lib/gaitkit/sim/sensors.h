@@ -50,11 +50,10 @@ class Channel {
   /// Pushes the true value, returns the measurement of the current tick: the value pushed
   /// delay/dt ticks ago (the first value until then).
   Vec measure(const Vec& truth) {
-    if (pushed_ == 0) std::fill(ring_.begin(), ring_.end(), truth);
+    if (!primed_) std::fill(ring_.begin(), ring_.end(), truth), primed_ = true;
     ring_[head_] = truth;
-    head_ = (head_ + 1) % ring_.size();  // now the oldest entry
-    ++pushed_;
-    Vec v = ring_.size() == 1 ? truth : ring_[head_];
+    head_ = (head_ + 1) % ring_.size();  // now the oldest entry (the value just pushed without delay)
+    Vec v = ring_[head_];
     for (int i = 0; i < N; ++i) v(i) += noise_.bias + (noise_.std > 0 ? noise_.std * gauss_(rng_) : 0.0);
     return v;
   }
@@ -62,7 +61,8 @@ class Channel {
  private:
   ChannelNoise noise_;
   std::vector<Vec> ring_;  ///< the last delay/dt + 1 true values (fixed size: no allocation per tick)
-  std::size_t head_ = 0, pushed_ = 0;
+  std::size_t head_ = 0;
+  bool primed_ = false;
   std::mt19937_64 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
 };

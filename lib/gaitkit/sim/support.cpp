@@ -17,6 +17,17 @@ Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& a, const Eigen::Vector
   if (l2 == 0) return a;
   return a + std::clamp((p - a).dot(d) / l2, 0.0, 1.0) * d;
 }
+// The point of the closed polyline through v (at least one vertex) closest to p.
+Eigen::Vector2d closest_on_boundary(const std::vector<Eigen::Vector2d>& v, const Eigen::Vector2d& p) {
+  Eigen::Vector2d best = v[0];
+  double dmin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d c = closest_on_segment(v[i], v[(i + 1) % v.size()], p);
+    const double d = (c - p).norm();
+    if (d < dmin) dmin = d, best = c;
+  }
+  return best;
+}
 }  // namespace
 
 Polygon Polygon::hull(std::vector<Eigen::Vector2d> pts) {
@@ -61,29 +72,14 @@ bool Polygon::contains(const Eigen::Vector2d& p, double margin) const {
 }
 
 double Polygon::signed_distance(const Eigen::Vector2d& p) const {
-  const std::size_t n = v_.size();
-  if (n == 0) return std::numeric_limits<double>::infinity();
-  double dmin = std::numeric_limits<double>::infinity();
-  bool inside = n >= 3;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& a = v_[i];
-    const auto& b = v_[(i + 1) % n];
-    dmin = std::min(dmin, (closest_on_segment(a, b, p) - p).norm());
-    if (cross(a, b, p) < 0) inside = false;
-  }
-  return inside ? -dmin : dmin;
+  if (v_.empty()) return std::numeric_limits<double>::infinity();
+  const double d = (closest_on_boundary(v_, p) - p).norm();
+  return inside(p) ? -d : d;
 }
 
 Eigen::Vector2d Polygon::project(const Eigen::Vector2d& p) const {
-  if (inside(p)) return p;
-  Eigen::Vector2d best = v_.empty() ? p : v_[0];
-  double dmin = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v_.size(); ++i) {
-    const Eigen::Vector2d c = closest_on_segment(v_[i], v_[(i + 1) % v_.size()], p);
-    const double d = (c - p).norm();
-    if (d < dmin) dmin = d, best = c;
-  }
-  return best;
+  if (v_.empty() || inside(p)) return p;
+  return closest_on_boundary(v_, p);
 }
 
 }  // namespace gaitkit::sim
