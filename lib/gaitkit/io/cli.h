@@ -2,6 +2,10 @@
 // Shared main() wrapper of the tools: exception -> one-line message on stderr and the
 // exit-code contract: 0 success, 2 bad input/usage, 3 numerical failure.
 #include <functional>
+#include <string>
+#include <type_traits>
+
+#include "gaitkit/io/error.h"
 
 namespace gaitkit::io {
 
@@ -9,7 +13,19 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitNumerical = 3;
 
-/// Runs body(); maps InputError/CLI errors to 2, NumericalError to 3, BrokenPipe to 0.
+/// Runs body(); maps the exceptions to exit codes and messages as listed in error.h.
 int run_tool(const char* tool_name, const std::function<int()>& body);
+
+/// Runs f() on a value that came from the command-line flag `flag`; an InputError it
+/// throws (worded in the library's domain terms) is thrown again as "FLAG: message", so
+/// that the user learns which flag to change. Returns what f returns.
+template <class F>
+auto for_flag(const std::string& flag, F&& f) -> std::invoke_result_t<F> {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(flag + ": " + e.what());
+  }
+}
 
 }  // namespace gaitkit::io

@@ -1,13 +1,28 @@
 #pragma once
-// Error classes shared by every tool. The exit-code contract (DEVELOPERS.md):
-//   InputError      -> exit 2 (bad input or usage; message names file and JSON path)
-//   NumericalError  -> exit 3 (singular QP, infeasible bounds, non-converged fit, ...)
+// The exceptions of gaitkit and what a tool makes of them: the one place that lists them.
+//
+//   exception            meaning                                         exit  stderr
+//   InputError           bad input or usage: a document, a log, a value   2    the message as it is
+//                        a caller passed (a precondition of the
+//                        library that the input broke)
+//   NumericalError       a well-formed problem failed numerically:        3    "<tool>: numerical failure: <msg>"
+//                        singular QP, infeasible bounds, non-converged
+//                        fit; the message says which
+//   io::BrokenPipe       the reader of standard output went away          0    nothing
+//                        (`| head`)
+//   anything else        a bug in gaitkit                                 1    "<tool>: internal error: <msg>"
+//
+// Messages of the library speak of the domain ("t = 20 s is outside the walk [0, 8.5)",
+// "plan.json: /steps/3/yaw: expected number"), never of command-line flags, which the
+// library does not have: a tool that passes a flag's value adds the flag's name when it
+// reports (io::for_flag in cli.h). Messages are one line.
 #include <stdexcept>
 #include <string>
 
 namespace gaitkit {
 
-/// Bad input: the message is one line, "<file>: <json path>: <what was expected>".
+/// Bad input: the message is one line, "<file>: <json path>: <what was expected>", or for a
+/// value that came from no file, what is wrong with it in the words of the domain.
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
