@@ -65,7 +65,7 @@ const Data& data10s() {
     const std::string path = (std::filesystem::temp_directory_path() / "gaitkit-bench-fit.csv").string();
     {
       io::OutputFile f(path);
-      io::CsvWriter w(f, sim::kLogHeader);
+      io::CsvWriter w(f, sim::log_header());
       for (const auto& t : ticks) sim::write_log_row(w, t);
       w.flush();
       f.commit();

@@ -555,7 +555,7 @@ std::vector<double> tick_row(const sim::Tick& t) {
 // The numeric column names of kLogHeader, in order.
 std::vector<std::string> numeric_columns() {
   std::vector<std::string> cols;
-  std::stringstream ss(sim::kLogHeader);
+  std::stringstream ss(sim::log_header());
   for (std::string c; std::getline(ss, c, ',');)
     if (c != "phase") cols.push_back(c);
   return cols;
@@ -722,7 +722,7 @@ TEST(SimProperties, SweepCellsAreTheSingleSimulations) {
 std::string sim_csv(const SimRun& r, const std::filesystem::path& path) {
   {
     io::OutputFile out(path.string());
-    io::CsvWriter w(out, sim::kLogHeader);
+    io::CsvWriter w(out, sim::log_header());
     for (const auto& t : r.ticks) sim::write_log_row(w, t);
     w.flush();
     out.commit();
@@ -741,7 +741,7 @@ TEST(LogProperties, SimulatedCsvRoundTripsEveryNumericCellExactly) {
   const SimRun& r = busy_run();
   test::TempDir dir;
   const std::string csv = sim_csv(r, dir / "log.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), sim::kLogHeader);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), sim::log_header());
   const std::vector<std::string> cols = numeric_columns();
   ASSERT_EQ(cols.size(), tick_row(r.ticks.front()).size()) << "tick_row out of step with kLogHeader";
   // Every numeric column through the reader: mapped onto the non-time signals, 38 at a time.

@@ -18,11 +18,13 @@ namespace {
 using namespace gaitkit;
 
 control::Poles parse_poles(const std::string& text) {
-  const auto v = sim::parse_range(text, "--poles");
-  if (v.size() != 3) throw InputError("--poles: expected three poles a,b,c, got '" + text + "'");
-  for (double p : v)
-    if (!(p < 0)) throw InputError("--poles: poles must be negative, got '" + text + "'");
-  return {v[0], v[1], v[2]};
+  return io::for_flag("--poles", [&]() -> control::Poles {
+    const auto v = sim::parse_range(text);
+    if (v.size() != 3) throw InputError("expected three poles a,b,c, got '" + text + "'");
+    for (double p : v)
+      if (!(p < 0)) throw InputError("poles must be negative, got '" + text + "'");
+    return {v[0], v[1], v[2]};
+  });
 }
 
 struct Common {
@@ -125,7 +127,8 @@ int main(int argc, char** argv) {
       const plan::Footsteps walk = plan::load_footsteps(run_c.walk);
       const robot::Robot robot = robot::load_robot(run_c.robot);
       sim::SimConfig cfg = run_c.config();
-      cfg.strategy = sim::strategy_from_string(run_c.strategy);
+      cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(run_c.strategy); });
+      io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
       std::optional<sim::SimPush> push;
       if (!push_file.empty())
         push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
@@ -134,7 +137,7 @@ int main(int argc, char** argv) {
       std::unique_ptr<io::CsvWriter> csv;
       if (!log_out.empty()) {
         log = std::make_unique<io::OutputFile>(log_out);
-        csv = std::make_unique<io::CsvWriter>(*log, sim::kLogHeader);
+        csv = std::make_unique<io::CsvWriter>(*log, sim::log_header());
       }
       const sim::SimResult res =
           sim::simulate(walk, robot, push, cfg, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
@@ -157,15 +160,18 @@ int main(int argc, char** argv) {
     const plan::Footsteps walk = plan::load_footsteps(sweep_c.walk);
     const robot::Robot robot = robot::load_robot(sweep_c.robot);
     sim::SweepAxes axes;
-    axes.impulse = sim::parse_range(impulse, "--impulse");
-    axes.onset = sim::parse_range(onset, "--onset");
-    axes.direction_deg = sim::parse_range(direction, "--direction");
-    axes.duration = sim::parse_range(duration, "--duration");
+    const auto range = [](const char* flag, const std::string& text) {
+      return io::for_flag(flag, [&] { return sim::parse_range(text); });
+    };
+    axes.impulse = range("--impulse", impulse);
+    axes.onset = range("--onset", onset);
+    axes.direction_deg = range("--direction", direction);
+    axes.duration = range("--duration", duration);
     for (double d : axes.duration)
       if (!(d > 0)) throw InputError("--duration: push durations must be positive");
     for (double j : axes.impulse)
       if (!(j >= 0)) throw InputError("--impulse: impulses must be non-negative");
-    if (!lpf_list.empty()) axes.lpf_cutoff = sim::parse_range(lpf_list, "--sweep-lpf");
+    if (!lpf_list.empty()) axes.lpf_cutoff = range("--sweep-lpf", lpf_list);
     if (!poles_list.empty()) {
       std::stringstream ss(poles_list);
       std::string triple;
@@ -175,9 +181,15 @@ int main(int argc, char** argv) {
     {
       std::stringstream ss(sweep_c.strategy);
       std::string s;
-      while (std::getline(ss, s, ',')) axes.strategy.push_back(sim::strategy_from_string(s));
+      while (std::getline(ss, s, ','))
+        axes.strategy.push_back(io::for_flag("--strategy", [&] { return sim::strategy_from_string(s); }));
     }
     axes.reference_step = ref_step;
+    {
+      const plan::Plan plan = plan::plan_analytic(walk);
+      io::for_flag("--reference-step", [&] { sim::reference_onset(plan, ref_step); });
+      io::for_flag("--dt", [&] { sim::check_control_period(plan, sweep_c.dt); });
+    }
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
     io::OutputFile out(map_out);
     const auto cells = sim::run_sweep(walk, robot, axes, sweep_c.config(), threads,

@@ -7,8 +7,9 @@
 #include <unordered_map>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/text.h"
 #include "gaitkit/robot/robot_json.h"
-#include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/log_format.h"
 
 namespace gaitkit::fit {
 
@@ -16,47 +17,67 @@ namespace {
 
 using Q = Quantity;
 
-const std::array<SignalInfo, kSignalCount> kSignals{{
-    {"time", Q::Time, "t_s", "sample time"},
-    {"rf_fx", Q::Force, "rf_fx_n", "right ankle force x"},
-    {"rf_fy", Q::Force, "rf_fy_n", "right ankle force y"},
-    {"rf_fz", Q::Force, "rf_fz_n", "right ankle force z"},
-    {"rf_tx", Q::Torque, "rf_tx_nm", "right ankle torque x"},
-    {"rf_ty", Q::Torque, "rf_ty_nm", "right ankle torque y"},
-    {"rf_tz", Q::Torque, "rf_tz_nm", "right ankle torque z"},
-    {"lf_fx", Q::Force, "lf_fx_n", "left ankle force x"},
-    {"lf_fy", Q::Force, "lf_fy_n", "left ankle force y"},
-    {"lf_fz", Q::Force, "lf_fz_n", "left ankle force z"},
-    {"lf_tx", Q::Torque, "lf_tx_nm", "left ankle torque x"},
-    {"lf_ty", Q::Torque, "lf_ty_nm", "left ankle torque y"},
-    {"lf_tz", Q::Torque, "lf_tz_nm", "left ankle torque z"},
-    {"imu_ax", Q::Acceleration, "imu_ax_mps2", "IMU base acceleration x"},
-    {"imu_ay", Q::Acceleration, "imu_ay_mps2", "IMU base acceleration y"},
-    {"imu_az", Q::Acceleration, "imu_az_mps2", "IMU base acceleration z (gravity removed)"},
-    {"com_x", Q::Length, "com_x_m", "COG position x"},
-    {"com_y", Q::Length, "com_y_m", "COG position y"},
-    {"com_vx", Q::Velocity, "com_vx_mps", "COG velocity x"},
-    {"com_vy", Q::Velocity, "com_vy_mps", "COG velocity y"},
-    {"ideal_com_x", Q::Length, "ideal_com_x_m", "ideal COG x"},
-    {"ideal_com_y", Q::Length, "ideal_com_y_m", "ideal COG y"},
-    {"ideal_com_vx", Q::Velocity, "ideal_com_vx_mps", "ideal COG velocity x"},
-    {"ideal_com_vy", Q::Velocity, "ideal_com_vy_mps", "ideal COG velocity y"},
-    {"ideal_zmp_x", Q::Length, "ideal_zmp_x_m", "ideal ZMP x"},
-    {"ideal_zmp_y", Q::Length, "ideal_zmp_y_m", "ideal ZMP y"},
-    {"zmp_cmd_x", Q::Length, "zmp_cmd_x_m", "commanded ZMP x"},
-    {"zmp_cmd_y", Q::Length, "zmp_cmd_y_m", "commanded ZMP y"},
-    {"zmp_x", Q::Length, "zmp_meas_x_m", "measured ZMP x"},
-    {"zmp_y", Q::Length, "zmp_meas_y_m", "measured ZMP y"},
-    {"fext_x", Q::Force, "fext_x_n", "filtered external force x (25)"},
-    {"fext_y", Q::Force, "fext_y_n", "filtered external force y (25)"},
-    {"fext_z", Q::Force, "fext_z_n", "filtered external force z (25)"},
-    {"pdis_x", Q::Length, "pdis_x_m", "ZMP equivalent of the filtered force x (26)-(27)"},
-    {"pdis_y", Q::Length, "pdis_y_m", "ZMP equivalent of the filtered force y (26)-(27)"},
-    {"xdis_x", Q::Length, "xdis_x_m", "COG disturbance x"},
-    {"xdis_y", Q::Length, "xdis_y_m", "COG disturbance y"},
-    {"xdotdis_x", Q::Velocity, "xdotdis_x_mps", "COG velocity disturbance x"},
-    {"xdotdis_y", Q::Velocity, "xdotdis_y_mps", "COG velocity disturbance y"},
+// The canonical signals; the gait-sim column of each comes from the log format
+// (sim/log_format.h), which lists every column once.
+struct SignalBase {
+  const char* name;
+  Quantity quantity;
+  const char* description;
+};
+const std::array<SignalBase, kSignalCount> kSignalBase{{
+    {"time", Q::Time, "sample time"},
+    {"rf_fx", Q::Force, "right ankle force x"},
+    {"rf_fy", Q::Force, "right ankle force y"},
+    {"rf_fz", Q::Force, "right ankle force z"},
+    {"rf_tx", Q::Torque, "right ankle torque x"},
+    {"rf_ty", Q::Torque, "right ankle torque y"},
+    {"rf_tz", Q::Torque, "right ankle torque z"},
+    {"lf_fx", Q::Force, "left ankle force x"},
+    {"lf_fy", Q::Force, "left ankle force y"},
+    {"lf_fz", Q::Force, "left ankle force z"},
+    {"lf_tx", Q::Torque, "left ankle torque x"},
+    {"lf_ty", Q::Torque, "left ankle torque y"},
+    {"lf_tz", Q::Torque, "left ankle torque z"},
+    {"imu_ax", Q::Acceleration, "IMU base acceleration x"},
+    {"imu_ay", Q::Acceleration, "IMU base acceleration y"},
+    {"imu_az", Q::Acceleration, "IMU base acceleration z (gravity removed)"},
+    {"com_x", Q::Length, "COG position x"},
+    {"com_y", Q::Length, "COG position y"},
+    {"com_vx", Q::Velocity, "COG velocity x"},
+    {"com_vy", Q::Velocity, "COG velocity y"},
+    {"ideal_com_x", Q::Length, "ideal COG x"},
+    {"ideal_com_y", Q::Length, "ideal COG y"},
+    {"ideal_com_vx", Q::Velocity, "ideal COG velocity x"},
+    {"ideal_com_vy", Q::Velocity, "ideal COG velocity y"},
+    {"ideal_zmp_x", Q::Length, "ideal ZMP x"},
+    {"ideal_zmp_y", Q::Length, "ideal ZMP y"},
+    {"zmp_cmd_x", Q::Length, "commanded ZMP x"},
+    {"zmp_cmd_y", Q::Length, "commanded ZMP y"},
+    {"zmp_x", Q::Length, "measured ZMP x"},
+    {"zmp_y", Q::Length, "measured ZMP y"},
+    {"fext_x", Q::Force, "filtered external force x (25)"},
+    {"fext_y", Q::Force, "filtered external force y (25)"},
+    {"fext_z", Q::Force, "filtered external force z (25)"},
+    {"pdis_x", Q::Length, "ZMP equivalent of the filtered force x (26)-(27)"},
+    {"pdis_y", Q::Length, "ZMP equivalent of the filtered force y (26)-(27)"},
+    {"xdis_x", Q::Length, "COG disturbance x"},
+    {"xdis_y", Q::Length, "COG disturbance y"},
+    {"xdotdis_x", Q::Velocity, "COG velocity disturbance x"},
+    {"xdotdis_y", Q::Velocity, "COG velocity disturbance y"},
 }};
+
+const std::array<SignalInfo, kSignalCount>& signal_table() {
+  static const std::array<SignalInfo, kSignalCount> table = [] {
+    std::array<SignalInfo, kSignalCount> t{};
+    for (int i = 0; i < kSignalCount; ++i) {
+      const SignalBase& b = kSignalBase[std::size_t(i)];
+      const sim::LogColumn* c = sim::log_column_of_signal(b.name);
+      t[std::size_t(i)] = {b.name, b.quantity, c ? c->name.c_str() : "", b.description};
+    }
+    return t;
+  }();
+  return table;
+}
 
 struct Unit {
   const char* name;
@@ -80,34 +101,22 @@ const std::vector<Unit>& units_of(Q q) {
   }
 }
 
-std::string trim(std::string_view s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r')) ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
-  return std::string(s.substr(a, b - a));
-}
-
-std::string_view trim_view(std::string_view s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && (s[a] == ' ' || s[a] == '\t' || s[a] == '\r')) ++a;
-  while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t' || s[b - 1] == '\r')) --b;
-  return s.substr(a, b - a);
-}
+std::string trim(std::string_view s) { return std::string(io::trim(s)); }
 
 std::string describe(const Log& log, std::size_t row, int sig) {
   std::ostringstream o;
   o << log.source << ": line " << log.line[row] << " (data row " << row + 1 << "), column '" << log.column[sig]
-    << "' (signal " << kSignals[sig].name << ")";
+    << "' (signal " << signal_table()[sig].name << ")";
   return o.str();
 }
 
 }  // namespace
 
-const SignalInfo& signal_info(Sig s) { return kSignals[static_cast<int>(s)]; }
+const SignalInfo& signal_info(Sig s) { return signal_table()[static_cast<int>(s)]; }
 
 std::optional<Sig> signal_from_name(const std::string& name) {
   for (int i = 0; i < kSignalCount; ++i)
-    if (name == kSignals[i].name) return static_cast<Sig>(i);
+    if (name == signal_table()[i].name) return static_cast<Sig>(i);
   return std::nullopt;
 }
 
@@ -125,7 +134,7 @@ std::string unit_names(Quantity q) {
 
 LogMap gait_sim_map() {
   LogMap m;
-  for (int i = 0; i < kSignalCount; ++i) m.columns[i] = ColumnSpec{kSignals[i].sim_column, 1.0};
+  for (int i = 0; i < kSignalCount; ++i) m.columns[i] = ColumnSpec{signal_table()[i].sim_column, 1.0};
   return m;
 }
 
@@ -163,7 +172,7 @@ ColumnSpec parse_spec(const std::string& text, Sig sig, const std::string& where
 
 std::string known_signals() {
   std::string s;
-  for (const auto& k : kSignals) s += (s.empty() ? "" : ", ") + std::string(k.name);
+  for (const auto& k : signal_table()) s += (s.empty() ? "" : ", ") + std::string(k.name);
   return s;
 }
 
@@ -235,7 +244,7 @@ const std::vector<double>& Log::require(Sig s, const std::string& who) const {
   const int i = static_cast<int>(s);
   if (data[i].empty()) {
     std::string msg = source + ": column '" + (column[i].empty() ? std::string("?") : column[i]) + "' (signal " +
-                      kSignals[i].name + ", " + kSignals[i].description + ") ";
+                      signal_table()[i].name + ", " + signal_table()[i].description + ") ";
     msg += column[i].empty() ? "is not mapped" : "is missing from the header (line 1)";
     throw InputError(msg + "; needed by " + who);
   }
@@ -254,7 +263,7 @@ Log parse_log(const std::string& text, const std::string& source, const LogMap& 
       out = std::string_view(text).substr(pos, end - pos);
       pos = end + 1;
       ++line_no;
-      const std::string_view t = trim_view(out);
+      const std::string_view t = io::trim(out);
       if (t.empty() || t.front() == '#') continue;
       return true;
     }
@@ -313,7 +322,7 @@ Log parse_log(const std::string& text, const std::string& source, const LogMap& 
                        "): expected " + std::to_string(names.size()) + " fields as in the header, got " +
                        std::to_string(fields.size()));
     for (const auto& [fi, s] : wanted) {
-      const std::string_view f = trim_view(fields[fi]);
+      const std::string_view f = io::trim(fields[fi]);
       double v = NAN;
       const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
       const bool ok = res.ec == std::errc() && res.ptr == f.data() + f.size() && std::isfinite(v);
@@ -383,21 +392,10 @@ Log log_from_ticks(const std::vector<sim::Tick>& ticks, const robot::Robot& robo
     log.column[s] = m.columns[s]->column;
     log.data[s].reserve(ticks.size());
   }
+  std::array<const sim::LogColumn*, kSignalCount> col{};
+  for (int s = 0; s < kSignalCount; ++s) col[std::size_t(s)] = sim::log_column_of_signal(signal_table()[std::size_t(s)].name);
   for (std::size_t k = 0; k < ticks.size(); ++k) {
-    const sim::Tick& t = ticks[k];
-    const double v[kSignalCount] = {
-        t.t,
-        t.right.force.x(), t.right.force.y(), t.right.force.z(),
-        t.right.torque.x(), t.right.torque.y(), t.right.torque.z(),
-        t.left.force.x(), t.left.force.y(), t.left.force.z(),
-        t.left.torque.x(), t.left.torque.y(), t.left.torque.z(),
-        t.imu.x(), t.imu.y(), t.imu.z(),
-        t.x[0], t.x[1], t.v[0], t.v[1],
-        t.ideal_x[0], t.ideal_x[1], t.ideal_v[0], t.ideal_v[1], t.ideal_p[0], t.ideal_p[1],
-        t.p_cmd[0], t.p_cmd[1], t.p_meas[0], t.p_meas[1],
-        t.fext.x(), t.fext.y(), t.fext.z(), t.p_dis[0], t.p_dis[1],
-        t.x_dis[0], t.x_dis[1], t.xdot_dis[0], t.xdot_dis[1]};
-    for (int s = 0; s < kSignalCount; ++s) log.data[s].push_back(v[s]);
+    for (int s = 0; s < kSignalCount; ++s) log.data[s].push_back(col[std::size_t(s)]->number(ticks[k]));
     log.line.push_back(k + 2);
   }
   log.robot = robot;
@@ -411,7 +409,7 @@ std::string log_to_csv(const Log& log) {
   std::vector<int> cols;
   for (int s = 0; s < kSignalCount; ++s)
     if (log.has(static_cast<Sig>(s))) cols.push_back(s);
-  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + std::string(kSignals[cols[i]].sim_column);
+  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + std::string(signal_table()[cols[i]].sim_column);
   out += '\n';
   char tmp[32];
   for (std::size_t k = 0; k < log.rows; ++k) {

@@ -1,5 +1,5 @@
 #pragma once
-// Push logs for gait-fit: gait-sim's CSV (sim/closed_loop.h kLogHeader, units in the
+// Push logs for gait-fit: gait-sim's CSV (sim/log_format.h, units in the
 // column names) or a user's CSV with a column map, read into canonical signals in SI
 // units, plus the robot and the walk (from the sidecar LOG.meta.json, or given).
 //
@@ -79,7 +79,7 @@ struct LogMap {
   std::string source = "gait-sim columns";  ///< where the map came from, for messages
 };
 
-/// The map of gait-sim's log columns (kLogHeader).
+/// The map of gait-sim's log columns (sim::log_columns).
 LogMap gait_sim_map();
 /// "signal=column[:unit][*scale],..." (InputError naming the entry).
 LogMap parse_map_option(const std::string& text);

@@ -1,21 +1,22 @@
 #pragma once
-// The paper's controller (Sec. III and V, corrected) in closed loop on a simulated LIPM.
+// The paper's controller (Sec. III and V, corrected) in closed loop on a plant (plant.h;
+// the LIPM plant, lipm_plant.h, by default).
 //
-// Plant, per axis: M xdd = M w^2 (x - p) + F_ext, integrated exactly over each control
-// period with p and F_ext held (the effective ZMP p - F_ext / (M w^2) is constant). The
-// realised ZMP p is the commanded one saturated to the support polygon (one sole in SS,
-// the convex hull of both in DS and rest).
-// Sensors: ankle F/T wrenches (ground reaction split between the feet by the ZMP),
-// IMU base acceleration; noise, bias and delay per channel (sensors.h).
-// Controller, every tick:
-//   ideal COG/ZMP from the current plan; x_dis = x - x_ideal, xdot_dis likewise;
-//   F_ext by (24) and the exact discrete LPF (25) (ERRATA E10); its ZMP equivalent
-//   p_F by (26)-(27) (ERRATA E11); the feedback state z = p_cmd - p_ideal + p_F (the
-//   total ZMP disturbance of (4)) with u = k1 x_dis + k2 xdot_dis + k3 z (ERRATA E1),
-//   p_cmd += u dt; selector e = (x_dis - p_F) + xdot_dis / w against the support bounds
-//   about p_ideal, alpha (28) (ERRATA E12); when alpha != 0 (and stepping is allowed,
-//   the swing foot not locked) the walk is re-planned by the reactive step from the ideal
-//   state + alpha dis, after which the feedback keeps (1 - alpha) of the disturbance.
+// Every control tick (ClosedLoop, one method per phase):
+//   measure   the plant's sensors: ankle wrenches, IMU, the robot's COG estimate; the
+//             measured ZMP from the wrenches over the feet the walk has on the ground;
+//   estimate  F_ext by (24) and the exact discrete LPF (25) (ERRATA E10); its ZMP
+//             equivalent p_F by (26)-(27) (ERRATA E11);
+//   select    x_dis = x - x_ideal, xdot_dis likewise; selector e = (x_dis - p_F) +
+//             xdot_dis / w against the support bounds about p_ideal, alpha (28) (ERRATA E12);
+//   react     when alpha != 0 (and stepping is allowed, the swing foot not locked) the walk
+//             is re-planned by the reactive step from the ideal state + alpha dis (within the
+//             reach, reach.h), after which the feedback keeps (1 - alpha) of the disturbance;
+//   feedback  z = p_cmd - p_ideal + p_F (the total ZMP disturbance of (4)),
+//             u = k1 x_dis + k2 xdot_dis + k3 z (ERRATA E1), p_cmd += u dt;
+//   actuate   the plant advances one period under the ZMP command;
+//   log       the tick (tick.h), peaks;
+//   judge     fall or not, from the ground truth.
 // Strategies: combined (the paper), feedback (no stepping), step (alpha = 1 whenever the
 // selector is out of bounds: the whole disturbance goes to the step; the feedback still
 // handles what stays within the bounds), none (open loop: p_cmd = p_ideal).
@@ -28,27 +29,24 @@
 #include <string>
 #include <vector>
 
+#include "gaitkit/control/estimator.h"
 #include "gaitkit/control/feedback.h"
-#include "gaitkit/io/csv.h"
-#include "gaitkit/io/json.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
+#include "gaitkit/react/push_reaction.h"
 #include "gaitkit/robot/robot.h"
+#include "gaitkit/sim/plant.h"
 #include "gaitkit/sim/push_profile.h"
 #include "gaitkit/sim/sensors.h"
+#include "gaitkit/sim/support.h"
+#include "gaitkit/sim/tick.h"
 
 namespace gaitkit::sim {
 
 enum class Strategy { Combined, Feedback, Step, None };
 const char* to_string(Strategy s);
-Strategy strategy_from_string(const std::string& s);  ///< InputError for an unknown name
-
-struct SensorSetup {
-  ChannelNoise force{0, 0, 0};   ///< N
-  ChannelNoise torque{0, 0, 0};  ///< N m
-  ChannelNoise imu{0, 0, 0};     ///< m/s^2
-  std::uint64_t seed = 1;
-};
+/// InputError for an unknown name ("unknown strategy 'x': expected ...").
+Strategy strategy_from_string(const std::string& s);
 
 struct SimConfig {
   double dt = 0.001;
@@ -72,21 +70,6 @@ struct SimConfig {
   SensorSetup sensors;
 };
 
-/// One control tick, as logged.
-struct Tick {
-  double t = 0;
-  plan::Phase phase = plan::Phase::Rest;
-  int step = -1;
-  std::array<double, 2> ideal_x{}, ideal_v{}, ideal_p{};
-  std::array<double, 2> x{}, v{}, a{}, p{}, p_cmd{}, p_meas{};
-  Wrench right, left;
-  Eigen::Vector3d imu = Eigen::Vector3d::Zero(), push = Eigen::Vector3d::Zero();
-  Eigen::Vector3d fext_raw = Eigen::Vector3d::Zero(), fext = Eigen::Vector3d::Zero();
-  std::array<double, 2> p_dis{}, x_dis{}, xdot_dis{}, z_dis{}, selector{}, alpha{};
-  int target_step = -1;
-  std::array<double, 2> target{};
-};
-
 struct StepDelta {
   int index = 0;
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();
@@ -107,19 +90,78 @@ struct SimResult {
 
 using TickSink = std::function<void(const Tick&)>;
 
-/// Runs the closed loop over the walk (a rest plan) with an optional push.
+/// InputError unless the control period dt divides every phase of the plan (the
+/// controller switches contacts on ticks).
+void check_control_period(const plan::Plan& plan, double dt);
+
+/// The controller of one walk on one robot: immutable set-up (gains, reach, options) and
+/// the state of a run, reset by every run().
+class ClosedLoop {
+ public:
+  /// InputError when the walk is not a rest walk, the control period is not positive or
+  /// does not divide the phases, or the robot has no mass.
+  ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, const SimConfig& cfg);
+  /// Runs the walk on the plant from its start with an optional push.
+  SimResult run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink = {});
+  const control::Poles& poles() const { return poles_; }
+
+ private:
+  void reset(Plant& plant);
+  void measure(Plant& plant, double t, const Eigen::Vector3d& push);
+  void estimate();
+  void select();
+  void react(Plant& plant, double t);
+  void feedback();
+  void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
+  void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
+  bool judge(double t, bool last_tick);
+
+  // set-up
+  plan::Footsteps walk0_;
+  const robot::Robot& robot_;
+  SimConfig cfg_;
+  double mass_, gravity_;
+  control::Poles poles_;
+  control::FeedbackGains gains_;
+  bool use_feedback_, use_stepping_;
+  react::PushReactionOptions reaction_;
+
+  // state of the run
+  plan::Footsteps walk_;
+  plan::Plan plan_;
+  std::vector<double> land_;
+  std::size_t plan_version_ = 0;
+  double last_replan_ = 0;
+  control::LowPass lpf_;
+  std::array<double, 2> pd_{};  ///< feedback ZMP offset p_cmd - p_ideal
+  // the controller's view of the support (changes with the segment or a re-plan)
+  std::size_t support_segment_ = 0, support_version_ = 0;
+  std::vector<int> feet_;
+  Polygon polygon_;
+  SimResult res_;
+  double peak_zmp_dev2_ = 0;
+
+  // the tick's working values, phase to phase
+  struct Now {
+    double tq = 0, omega = 0;
+    plan::PlanState ideal;        ///< of the plan at the start of the tick
+    std::size_t version = 0;      ///< plan version at the start of the tick
+    std::array<double, 2> x{}, v{};  ///< the robot's COG estimate
+    Eigen::Vector2d p_meas = Eigen::Vector2d::Zero(), p_F = Eigen::Vector2d::Zero();
+    std::array<control::Selection, 2> sel;
+    std::array<Eigen::Vector2d, 2> dis;
+    std::array<double, 2> p_cmd{}, u{};
+    Eigen::Vector2d p_real = Eigen::Vector2d::Zero();
+  } now_;
+  Tick tk_;
+};
+
+/// Runs the closed loop over the walk (a rest walk) on the LIPM plant with an optional push.
 SimResult simulate(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
                    const SimConfig& cfg, const TickSink& sink = {});
 
-/// Log CSV header (units in the names) and one row per tick.
-extern const char* const kLogHeader;
-void write_log_row(io::CsvWriter& w, const Tick& t);
-
-io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
-                         const std::optional<SimPush>& push);
-/// The sidecar log.csv.meta.json: what is needed to interpret the log (robot, walk,
-/// sensor setup, dt, controller parameters).
-io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
-                       const SimConfig& cfg, const SimResult& r);
-
 }  // namespace gaitkit::sim
+
+// The log and summary documents of a run (kept here for the tools that include this).
+#include "gaitkit/sim/log_format.h"
+#include "gaitkit/sim/summary.h"

@@ -45,8 +45,10 @@ Polygon sole_polygon(const robot::Robot& r, const plan::Step& step) {
 
 Polygon support_polygon(const robot::Robot& r, const plan::Footsteps& walk, const std::vector<int>& feet) {
   std::vector<Eigen::Vector2d> pts;
-  for (int k : feet)
-    for (const auto& v : sole_polygon(r, walk.steps[std::size_t(k)]).vertices()) pts.push_back(v);
+  for (int k : feet) {
+    const Polygon sole = sole_polygon(r, walk.steps[std::size_t(k)]);  // (not a range-for over a temporary's member)
+    pts.insert(pts.end(), sole.vertices().begin(), sole.vertices().end());
+  }
   return Polygon::hull(pts);
 }
 

@@ -67,4 +67,39 @@ class Channel {
   std::normal_distribution<double> gauss_{0.0, 1.0};
 };
 
+struct SensorSetup {
+  ChannelNoise force{0, 0, 0};   ///< N
+  ChannelNoise torque{0, 0, 0};  ///< N m
+  ChannelNoise imu{0, 0, 0};     ///< m/s^2
+  std::uint64_t seed = 1;
+};
+
+/// What a robot's sensors read at one control tick.
+struct SensorReadings {
+  Wrench right, left;                            ///< ankle F/T wrenches at the sensor frames, world axes
+  Eigen::Vector3d imu = Eigen::Vector3d::Zero(); ///< base linear acceleration, gravity removed, m/s^2
+  /// The robot's own COG estimate (on a robot: kinematics and base estimation), per axis.
+  std::array<double, 2> com{}, com_velocity{};
+};
+
+/// The measurement channels of a biped: force and torque of each ankle F/T sensor and the
+/// IMU, each with its own noise stream (seeds derived from SensorSetup::seed).
+class SensorNoise {
+ public:
+  SensorNoise(const SensorSetup& s, double dt)
+      : f_r_(s.force, dt, s.seed * 7 + 1), f_l_(s.force, dt, s.seed * 7 + 2), t_r_(s.torque, dt, s.seed * 7 + 3),
+        t_l_(s.torque, dt, s.seed * 7 + 4), imu_(s.imu, dt, s.seed * 7 + 5) {}
+  /// The readings of the true wrenches and base acceleration (COG estimate left alone).
+  void measure(const Wrench& right, const Wrench& left, const Eigen::Vector3d& imu, SensorReadings& out) {
+    out.right.force = f_r_.measure(right.force);
+    out.right.torque = t_r_.measure(right.torque);
+    out.left.force = f_l_.measure(left.force);
+    out.left.torque = t_l_.measure(left.torque);
+    out.imu = imu_.measure(imu);
+  }
+
+ private:
+  Channel<3> f_r_, f_l_, t_r_, t_l_, imu_;
+};
+
 }  // namespace gaitkit::sim

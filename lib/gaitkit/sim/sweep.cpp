@@ -15,11 +15,11 @@ namespace gaitkit::sim {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-double to_number(const std::string& s, const char* flag) {
+double to_number(const std::string& s) {
   double v = 0;
   auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(v))
-    throw InputError(std::string(flag) + ": '" + s + "' is not a number");
+    throw InputError("'" + s + "' is not a number");
   return v;
 }
 
@@ -32,24 +32,24 @@ std::uint64_t mix(std::uint64_t x) {
 }
 }  // namespace
 
-std::vector<double> parse_range(const std::string& text, const char* flag) {
+std::vector<double> parse_range(const std::string& text) {
   std::vector<double> out;
   if (text.find(':') != std::string::npos) {
     std::vector<std::string> parts;
     std::stringstream ss(text);
     std::string p;
     while (std::getline(ss, p, ':')) parts.push_back(p);
-    if (parts.size() != 3) throw InputError(std::string(flag) + ": expected a:b:n, got '" + text + "'");
-    const double a = to_number(parts[0], flag), b = to_number(parts[1], flag), nd = to_number(parts[2], flag);
+    if (parts.size() != 3) throw InputError("expected a:b:n, got '" + text + "'");
+    const double a = to_number(parts[0]), b = to_number(parts[1]), nd = to_number(parts[2]);
     const int n = int(nd);
-    if (n < 1 || nd != n) throw InputError(std::string(flag) + ": n must be a positive integer in '" + text + "'");
+    if (n < 1 || nd != n) throw InputError("n must be a positive integer in '" + text + "'");
     for (int i = 0; i < n; ++i) out.push_back(n == 1 ? a : a + (b - a) * i / (n - 1));
   } else {
     std::stringstream ss(text);
     std::string p;
-    while (std::getline(ss, p, ',')) out.push_back(to_number(p, flag));
+    while (std::getline(ss, p, ',')) out.push_back(to_number(p));
   }
-  if (out.empty()) throw InputError(std::string(flag) + ": no values");
+  if (out.empty()) throw InputError("no values");
   return out;
 }
 
@@ -58,15 +58,18 @@ std::size_t sweep_size(const SweepAxes& a) {
          std::max<std::size_t>(1, a.lpf_cutoff.size()) * std::max<std::size_t>(1, a.poles.size()) * a.strategy.size();
 }
 
+double reference_onset(const plan::Plan& plan, int step) {
+  for (const auto& s : plan.segments())
+    if (s.spec.phase == plan::Phase::SS && s.spec.step == step) return s.t_start;
+  throw InputError("the walk has no single support on step " + std::to_string(step));
+}
+
 std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
                                  const SimConfig& base, unsigned threads,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
   const std::size_t total = sweep_size(axes);
   const plan::Plan plan = plan::plan_analytic(walk);
-  double t_ref = -1;
-  for (const auto& s : plan.segments())
-    if (s.spec.phase == plan::Phase::SS && s.spec.step == axes.reference_step) t_ref = s.t_start;
-  if (t_ref < 0) throw InputError("--reference-step: the walk has no single support on step " + std::to_string(axes.reference_step));
+  const double t_ref = reference_onset(plan, axes.reference_step);
   std::vector<SweepCell> cells(total);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;

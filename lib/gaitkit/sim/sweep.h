@@ -34,8 +34,12 @@ struct SweepCell {
   int replans = 0;
 };
 
-/// Linearly spaced values "a:b:n" (n >= 1) or a comma list; InputError naming `flag`.
-std::vector<double> parse_range(const std::string& text, const char* flag);
+/// Linearly spaced values "a:b:n" (n >= 1) or a comma list (InputError otherwise).
+std::vector<double> parse_range(const std::string& text);
+
+/// Start of the single support on step `step` of the plan, which sweep onsets are relative
+/// to (InputError when the walk has none).
+double reference_onset(const plan::Plan& plan, int step);
 
 std::size_t sweep_size(const SweepAxes& axes);
 

@@ -1,46 +1,20 @@
-// gait-sim's closed loop: feedback poles, estimator, selector (E12), stepping rules,
-// determinism, and the tool's bad-input handling.
+// The closed loop (sim/closed_loop.h) on the LIPM plant: feedback poles, estimator,
+// selector (E12), stepping rules, strategies, determinism.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
 
-#include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/sweep.h"
-#include "support/plans.h"
-#include "support/test_support.h"
+#include "support/sim_runs.h"
 
 using namespace gaitkit;
-
-namespace {
-
-robot::Robot default_robot() { return robot::load_robot((test::source_dir() / "data/robots/robot.json").string()); }
-
-plan::Footsteps walk(int n = 10) {
-  io::Json j = test::walk_json(n, "rest");
-  j["com_height"] = 0.81;
-  return test::footsteps(j);
-}
-
-// Time of the single support on step k.
-double ss_start(const plan::Footsteps& f, int k) {
-  const plan::Plan p = plan::plan_analytic(f);  // (a range-for over a temporary's member dangles)
-  for (const auto& s : p.segments())
-    if (s.spec.phase == plan::Phase::SS && s.spec.step == k) return s.t_start;
-  return -1;
-}
-
-std::vector<sim::Tick> run(const plan::Footsteps& f, const std::optional<sim::SimPush>& push, const sim::SimConfig& cfg,
-                           sim::SimResult* out = nullptr) {
-  std::vector<sim::Tick> log;
-  const auto res = sim::simulate(f, default_robot(), push, cfg, [&](const sim::Tick& t) { log.push_back(t); });
-  if (out) *out = res;
-  return log;
-}
-
-}  // namespace
+using test::default_robot;
+using test::run;
+using test::ss_start;
+using test::walk;
 
 // Without saturation and noise, a small disturbance decays with the requested poles:
 // a least-squares fit of z(k+1) = Phi z(k) on the logged disturbance state after the push.
@@ -108,40 +82,6 @@ TEST(SimEstimator, StandingStillIsZeroUpToNoise) {
   EXPECT_LT(std::abs(mean), 0.2);
   EXPECT_LT(sd, 1.0);
   EXPECT_GT(sd, 0.05);
-}
-
-// The measured ZMP (the standard formula on the two ankle wrenches) recovers the ZMP the
-// plant applied over the last tick exactly when the sensors are perfect, in single and
-// double support and during a push (the wrench is the state at t, the ZMP of [t - dt, t)).
-TEST(SimSensors, MeasuredZmpIsTheAppliedZmpWithPerfectSensors) {
-  const auto f = walk(6);
-  sim::SimConfig cfg;
-  const auto push = sim::SimPush::with_impulse(20, ss_start(f, 2) + 0.1, 0.1, 0.5, sim::Profile::Rectangle);
-  const auto log = run(f, push, cfg);
-  ASSERT_GT(log.size(), 1000u);
-  double worst = 0;
-  for (std::size_t k = 1; k < log.size(); ++k)
-    for (int a = 0; a < 2; ++a) worst = std::max(worst, std::abs(log[k].p_meas[a] - log[k - 1].p[a]));
-  EXPECT_LE(worst, 1e-9);
-}
-
-// A lifted foot's sensor reads only noise: it must not enter the measured ZMP even when
-// its f_z is positive.
-TEST(SimSensors, LiftedFootDoesNotCountInTheMeasuredZmp) {
-  sim::Wrench right, lifted;
-  right.force = {12, -3, 560};
-  right.torque = {4.2, -7.5, 0.3};
-  lifted.force = {0.4, -0.2, 2.5};  // noise on an unloaded sensor
-  lifted.torque = {0.9, 0.6, 0};
-  const Eigen::Vector3d sr(0.2, -0.09, 0.105), sl(0.4, 0.09, 0.105);
-  Eigen::Vector2d alone, both, stance;
-  ASSERT_TRUE(sim::foot_zmp(right, sr, 0.0, stance));
-  ASSERT_TRUE(sim::measured_zmp(right, sr, lifted, sl, 0.0, alone, {true, false}));
-  ASSERT_TRUE(sim::measured_zmp(right, sr, lifted, sl, 0.0, both));
-  EXPECT_EQ(alone, stance);
-  EXPECT_GT((both - stance).norm(), 1e-4) << "the lifted foot's noise would have moved it";
-  Eigen::Vector2d none;
-  EXPECT_FALSE(sim::measured_zmp(right, sr, lifted, sl, 0.0, none, {false, false}));
 }
 
 // ERRATA E12: while stepping, the feedback keeps the selector at the bound.
@@ -235,56 +175,3 @@ TEST(SimStrategies, CombinedRecoversWhereFeedbackAloneFalls) {
   EXPECT_TRUE(none.fall_time.has_value());
 }
 
-namespace {
-std::string sim_tool() { return test::tool("gait-sim").string(); }
-}  // namespace
-
-TEST(GaitSimCli, RunWritesLogSidecarAndSummary) {
-  test::TempDir tmp;
-  test::write_file(tmp / "push.json",
-                   R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,"profile":"rectangle","magnitude":120,"direction_deg":0,"height":0.8})");
-  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
-  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
-  const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + (tmp / "push.json").string() +
-                           " -o " + (tmp / "log.csv").string() + " --summary " + (tmp / "s.json").string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto s = io::load_document((tmp / "s.json").string(), "");
-  for (const char* k : {"recovered", "fall_time_s", "fall_reason", "peak_zmp_deviation_m", "modified_steps", "parameters"})
-    EXPECT_TRUE(s.root.contains(k)) << k;
-  for (const char* k : {"poles", "lpf_cutoff_radps", "strategy", "seed", "robot", "push"})
-    EXPECT_TRUE(s.root["parameters"].contains(k)) << k;
-  const auto meta = io::load_document((tmp / "log.csv.meta.json").string(), "");
-  EXPECT_EQ(meta.root["schema"], "gaitkit.simlog/1");
-  const std::string log = test::read_file(tmp / "log.csv");
-  EXPECT_EQ(log.substr(0, log.find('\n')), sim::kLogHeader);
-}
-
-TEST(GaitSimCli, BadInputExits2WithMessage) {
-  test::TempDir tmp;
-  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
-  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
-  struct Case {
-    std::string push, extra, message;
-  };
-  const std::vector<Case> cases = {
-      {R"({"schema":"gaitkit.push/1","onset":{"time":3},"duration":-0.1,"magnitude":50,"direction_deg":0})", "",
-       "push.json: /duration: expected a number > 0, got -0.1"},
-      {R"({"schema":"gaitkit.push/2"})", "", "push.json: /schema: expected \"gaitkit.push/1\", got \"gaitkit.push/2\""},
-      {R"({"schema":"gaitkit.push/1","onset":{"time":3},"duration":0.1,"magnitude":50,"direction_deg":0})", "--dt 0.003",
-       "--dt 0.003"},
-      {R"({"schema":"gaitkit.push/1","onset":{"step":99},"duration":0.1,"magnitude":50,"direction_deg":0})", "",
-       "push.json: /onset/step: the walk has no single-support phase on step 99"},
-  };
-  for (const auto& c : cases) {
-    test::write_file(tmp / "push.json", c.push);
-    const auto r = test::run("cd " + tmp.path().string() + " && " + sim_tool() + " run " + walkp + " --robot " + robotp +
-                             " --push push.json -o log.csv " + c.extra);
-    EXPECT_EQ(r.exit_code, 2) << c.push << ": " << r.err;
-    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << "got: " << r.err;
-    EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
-  }
-  test::write_file(tmp / "robot.json", R"({"schema":"gaitkit.robot/1"})");
-  const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + (tmp / "robot.json").string());
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("robot.json: "), std::string::npos) << r.err;
-}

@@ -1,0 +1,54 @@
+#pragma once
+// The plant behind the closed loop: the robot, or a model of it, that realises the walk.
+//
+// A plant owns the ground truth. It is reset to the start of a walk, told which walk to
+// realise (again after every re-plan), advanced by one control period under a ZMP command
+// and the external force acting, and answers what the robot's sensors read (two ankle
+// wrenches, the IMU, the robot's own COG estimate) plus the truth for the log and the
+// judge. The controller (closed_loop.h) sees only the readings.
+//
+// Timing of one control tick at t = k dt:
+//   measure(F(t))      the sensors at t: the state at t, the ZMP realised over the last period
+//   ... the controller decides ...
+//   advance(cmd, F(t)) the period [t, t + dt) under the command and F(t) held
+#include <Eigen/Core>
+#include <array>
+
+#include "gaitkit/lipm/polynomial.h"
+#include "gaitkit/plan/footsteps.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/sim/sensors.h"
+
+namespace gaitkit::sim {
+
+/// The truth of the plant, for the log and the judge (never for the controller).
+struct GroundTruth {
+  std::array<double, 2> x{}, v{};  ///< COG position and velocity now, m, m/s
+  std::array<double, 2> a{};       ///< COG acceleration at the last measure(), m/s^2
+  std::array<double, 2> zmp{};     ///< the ZMP realised over the last period, m
+};
+
+/// The ZMP command over one control period [t, t + dt) per axis: the value at t and its
+/// course over the period as a polynomial of the local time (the ideal ZMP polynomial plus
+/// the feedback ramp (5)); `held`: the value is held over the period (after the walk).
+struct ZmpCommand {
+  std::array<double, 2> p{};
+  std::array<lipm::Poly, 2> over_period;
+  bool held = false;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// Back to t = 0 at the first state of `plan`, realising `walk`.
+  virtual void reset(const plan::Footsteps& walk, const plan::Plan& plan) = 0;
+  /// From now on the robot realises this walk (a reactive step moved steps ahead of it).
+  virtual void follow(const plan::Footsteps& walk, const plan::Plan& plan) = 0;
+  /// The sensor readings at the current time with the external force `push` acting, N.
+  virtual const SensorReadings& measure(const Eigen::Vector3d& push) = 0;
+  /// Advances by one control period under the command, `push` held over the period.
+  virtual void advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) = 0;
+  virtual const GroundTruth& truth() const = 0;
+};
+
+}  // namespace gaitkit::sim

@@ -1,0 +1,24 @@
+#pragma once
+// The summary document of one closed-loop run (gaitkit.simsummary/1) and the JSON forms
+// of its parts that the log's sidecar shares.
+#include <optional>
+
+#include "gaitkit/control/feedback.h"
+#include "gaitkit/io/json.h"
+#include "gaitkit/robot/robot.h"
+#include "gaitkit/sim/push_profile.h"
+#include "gaitkit/sim/sensors.h"
+
+namespace gaitkit::sim {
+
+struct SimConfig;
+struct SimResult;
+
+/// Poles as numbers, {"re", "im"} objects for complex ones, "-inf" for the limit pole.
+io::Json poles_json(const control::Poles& p);
+io::Json noise_json(const ChannelNoise& n);
+
+io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
+                         const std::optional<SimPush>& push);
+
+}  // namespace gaitkit::sim

@@ -1,0 +1,96 @@
+// gait-sim as a command: outputs, and bad input (exit 2, one line naming the flag or the
+// file and JSON path, no output left behind).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gaitkit/io/json.h"
+#include "gaitkit/sim/log_format.h"
+#include "support/test_support.h"
+
+using namespace gaitkit;
+
+namespace {
+std::string sim_tool() { return test::tool("gait-sim").string(); }
+}  // namespace
+
+TEST(GaitSimCli, RunWritesLogSidecarAndSummary) {
+  test::TempDir tmp;
+  test::write_file(tmp / "push.json",
+                   R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,"profile":"rectangle","magnitude":120,"direction_deg":0,"height":0.8})");
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + (tmp / "push.json").string() +
+                           " -o " + (tmp / "log.csv").string() + " --summary " + (tmp / "s.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = io::load_document((tmp / "s.json").string(), "");
+  for (const char* k : {"recovered", "fall_time_s", "fall_reason", "peak_zmp_deviation_m", "modified_steps", "parameters"})
+    EXPECT_TRUE(s.root.contains(k)) << k;
+  for (const char* k : {"poles", "lpf_cutoff_radps", "strategy", "seed", "robot", "push"})
+    EXPECT_TRUE(s.root["parameters"].contains(k)) << k;
+  const auto meta = io::load_document((tmp / "log.csv.meta.json").string(), "");
+  EXPECT_EQ(meta.root["schema"], "gaitkit.simlog/1");
+  const std::string log = test::read_file(tmp / "log.csv");
+  EXPECT_EQ(log.substr(0, log.find('\n')), sim::log_header());
+}
+
+TEST(GaitSimCli, BadInputExits2WithMessage) {
+  test::TempDir tmp;
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  struct Case {
+    std::string push, extra, message;
+  };
+  const std::vector<Case> cases = {
+      {R"({"schema":"gaitkit.push/1","onset":{"time":3},"duration":-0.1,"magnitude":50,"direction_deg":0})", "",
+       "push.json: /duration: expected a number > 0, got -0.1"},
+      {R"({"schema":"gaitkit.push/2"})", "", "push.json: /schema: expected \"gaitkit.push/1\", got \"gaitkit.push/2\""},
+      {R"({"schema":"gaitkit.push/1","onset":{"time":3},"duration":0.1,"magnitude":50,"direction_deg":0})", "--dt 0.003",
+       "--dt: the control period 0.003 s does not divide the REST phase of 1 s"},
+      {R"({"schema":"gaitkit.push/1","onset":{"step":99},"duration":0.1,"magnitude":50,"direction_deg":0})", "",
+       "push.json: /onset/step: the walk has no single-support phase on step 99"},
+  };
+  for (const auto& c : cases) {
+    test::write_file(tmp / "push.json", c.push);
+    const auto r = test::run("cd " + tmp.path().string() + " && " + sim_tool() + " run " + walkp + " --robot " + robotp +
+                             " --push push.json -o log.csv " + c.extra);
+    EXPECT_EQ(r.exit_code, 2) << c.push << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << "got: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
+  }
+  test::write_file(tmp / "robot.json", R"({"schema":"gaitkit.robot/1"})");
+  const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + (tmp / "robot.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("robot.json: "), std::string::npos) << r.err;
+}
+
+// The library speaks of the domain; the tool names the flag that carried the value.
+TEST(GaitSimCli, FlagErrorsNameTheFlag) {
+  test::TempDir tmp;
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  const std::string sweep = sim_tool() + " sweep " + walkp + " --robot " + robotp + " -q -o " + (tmp / "map.csv").string();
+  const std::string run = sim_tool() + " run " + walkp + " --robot " + robotp + " -o " + (tmp / "log.csv").string();
+  struct Case {
+    std::string command, message;
+  };
+  const std::vector<Case> cases = {
+      {run + " --strategy bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step or none\n"},
+      {run + " --poles -1,-2", "--poles: expected three poles a,b,c, got '-1,-2'\n"},
+      {run + " --poles -1,2,-3", "--poles: poles must be negative, got '-1,2,-3'\n"},
+      {run + " --dt 0.0007", "--dt: the control period 7e-04 s does not divide the REST phase of 1 s\n"},
+      {sweep + " --impulse 0:10", "--impulse: expected a:b:n, got '0:10'\n"},
+      {sweep + " --onset 0:1:2.5", "--onset: n must be a positive integer in '0:1:2.5'\n"},
+      {sweep + " --direction 0,east", "--direction: 'east' is not a number\n"},
+      {sweep + " --strategy combined,bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step or none\n"},
+      {sweep + " --reference-step 42", "--reference-step: the walk has no single support on step 42\n"},
+      {sweep + " --sweep-lpf 10,,20", "--sweep-lpf: '' is not a number\n"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::run(c.command);
+    EXPECT_EQ(r.exit_code, 2) << c.command << ": " << r.err;
+    EXPECT_EQ(r.err, c.message) << c.command;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "map.csv"));
+    EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
+  }
+}
