@@ -78,34 +78,64 @@ struct Common {
     return c;
   }
 };
+// gait-sim run: one walk, an optional push -> log CSV + sidecar, summary.
+struct RunCommand {
+  Common c;
+  std::string push_file, log_out, summary_out;
 
-}  // namespace
+  void add(CLI::App* app) {
+    c.add(app, false);
+    app->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
+    app->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
+    app->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
+  }
 
-int main(int argc, char** argv) {
-  return io::run_tool("gait-sim", [&]() -> int {
-    CLI::App app{
-        "gait-sim: closed-loop push simulation (Morisawa et al. 2010, corrected), strategy comparison, recovery maps.\n\n"
-        "Examples:\n"
-        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
-        "      -o log.csv --summary summary.json\n"
-        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
-        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"};
-    app.require_subcommand(1);
-    Common run_c, sweep_c;
-    std::string push_file, log_out, summary_out;
-    CLI::App* run = app.add_subcommand("run", "simulate one walk with an optional push");
-    run_c.add(run, false);
-    run->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
-    run->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
-    run->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
+  int operator()() {
+    const plan::Footsteps walk = plan::load_footsteps(c.walk);
+    const robot::Robot robot = robot::load_robot(c.robot);
+    sim::SimConfig cfg = c.config();
+    cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(c.strategy); });
+    io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
+    std::optional<sim::SimPush> push;
+    if (!push_file.empty())
+      push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
+    if (summary_out.empty()) summary_out = log_out == "-" ? "" : "-";
+    std::unique_ptr<io::OutputFile> log;
+    std::unique_ptr<io::CsvWriter> csv;
+    if (!log_out.empty()) {
+      log = std::make_unique<io::OutputFile>(log_out);
+      csv = std::make_unique<io::CsvWriter>(*log, sim::log_header());
+    }
+    const sim::SimResult res =
+        sim::simulate(walk, robot, push, cfg, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
+    std::unique_ptr<io::OutputFile> meta, summary;
+    if (log && !log->is_stdout()) {
+      meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
+      meta->write(sim::log_meta_json(walk, robot, push, cfg, res).dump(2) + "\n");
+    }
+    if (!summary_out.empty()) {
+      summary = std::make_unique<io::OutputFile>(summary_out);
+      summary->write(sim::summary_to_json(res, cfg, robot, push).dump(2) + "\n");
+    }
+    if (csv) csv->flush();
+    if (log) log->commit();
+    if (meta) meta->commit();
+    if (summary) summary->commit();
+    return 0;
+  }
+};
 
-    std::string impulse = "20", onset = "0", direction = "0", duration = "0.1", lpf_list, poles_list, map_out = "-";
-    std::string profile = "rectangle";
-    int ref_step = 3;
-    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    bool quiet = false;
-    CLI::App* sweep = app.add_subcommand("sweep", "recovery map over a grid of pushes");
-    sweep_c.add(sweep, true);
+// gait-sim sweep: a recovery map over a grid of pushes.
+struct SweepCommand {
+  Common c;
+  std::string impulse = "20", onset = "0", direction = "0", duration = "0.1", lpf_list, poles_list, map_out = "-";
+  std::string profile = "rectangle";
+  int ref_step = 3;
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  bool quiet = false;
+
+  void add(CLI::App* sweep) {
+    c.add(sweep, true);
     sweep->add_option("--impulse", impulse, "impulses a:b:n or list, N s");
     sweep->add_option("--onset", onset, "onsets after the start of the reference single support, a:b:n or list, s");
     sweep->add_option("--direction", direction, "directions, degrees from +x towards +y");
@@ -117,48 +147,11 @@ int main(int argc, char** argv) {
     sweep->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
     sweep->add_option("-o,--output", map_out, "map CSV, or - for stdout (default)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : io::kExitInput;
-    }
+  }
 
-    if (*run) {
-      const plan::Footsteps walk = plan::load_footsteps(run_c.walk);
-      const robot::Robot robot = robot::load_robot(run_c.robot);
-      sim::SimConfig cfg = run_c.config();
-      cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(run_c.strategy); });
-      io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
-      std::optional<sim::SimPush> push;
-      if (!push_file.empty())
-        push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
-      if (summary_out.empty()) summary_out = log_out == "-" ? "" : "-";
-      std::unique_ptr<io::OutputFile> log;
-      std::unique_ptr<io::CsvWriter> csv;
-      if (!log_out.empty()) {
-        log = std::make_unique<io::OutputFile>(log_out);
-        csv = std::make_unique<io::CsvWriter>(*log, sim::log_header());
-      }
-      const sim::SimResult res =
-          sim::simulate(walk, robot, push, cfg, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
-      std::unique_ptr<io::OutputFile> meta, summary;
-      if (log && !log->is_stdout()) {
-        meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
-        meta->write(sim::log_meta_json(walk, robot, push, cfg, res).dump(2) + "\n");
-      }
-      if (!summary_out.empty()) {
-        summary = std::make_unique<io::OutputFile>(summary_out);
-        summary->write(sim::summary_to_json(res, cfg, robot, push).dump(2) + "\n");
-      }
-      if (csv) csv->flush();
-      if (log) log->commit();
-      if (meta) meta->commit();
-      if (summary) summary->commit();
-      return 0;
-    }
-
-    const plan::Footsteps walk = plan::load_footsteps(sweep_c.walk);
-    const robot::Robot robot = robot::load_robot(sweep_c.robot);
+  int operator()() {
+    const plan::Footsteps walk = plan::load_footsteps(c.walk);
+    const robot::Robot robot = robot::load_robot(c.robot);
     sim::SweepAxes axes;
     const auto range = [](const char* flag, const std::string& text) {
       return io::for_flag(flag, [&] { return sim::parse_range(text); });
@@ -179,7 +172,7 @@ int main(int argc, char** argv) {
     }
     axes.strategy.clear();
     {
-      std::stringstream ss(sweep_c.strategy);
+      std::stringstream ss(c.strategy);
       std::string s;
       while (std::getline(ss, s, ','))
         axes.strategy.push_back(io::for_flag("--strategy", [&] { return sim::strategy_from_string(s); }));
@@ -188,11 +181,11 @@ int main(int argc, char** argv) {
     {
       const plan::Plan plan = plan::plan_analytic(walk);
       io::for_flag("--reference-step", [&] { sim::reference_onset(plan, ref_step); });
-      io::for_flag("--dt", [&] { sim::check_control_period(plan, sweep_c.dt); });
+      io::for_flag("--dt", [&] { sim::check_control_period(plan, c.dt); });
     }
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
     io::OutputFile out(map_out);
-    const auto cells = sim::run_sweep(walk, robot, axes, sweep_c.config(), threads,
+    const auto cells = sim::run_sweep(walk, robot, axes, c.config(), threads,
                                       [&](std::size_t done, std::size_t total) {
                                         if (quiet) return;
                                         if (done % std::max<std::size_t>(1, total / 100) == 0 || done == total)
@@ -202,5 +195,31 @@ int main(int argc, char** argv) {
     sim::write_sweep_csv(cells, out);
     out.commit();
     return 0;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return io::run_tool("gait-sim", [&]() -> int {
+    CLI::App app{
+        "gait-sim: closed-loop push simulation (Morisawa et al. 2010, corrected), strategy comparison, recovery maps.\n\n"
+        "Examples:\n"
+        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+        "      -o log.csv --summary summary.json\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
+        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"};
+    app.require_subcommand(1);
+    RunCommand run;
+    SweepCommand sweep;
+    CLI::App* run_app = app.add_subcommand("run", "simulate one walk with an optional push");
+    run.add(run_app);
+    sweep.add(app.add_subcommand("sweep", "recovery map over a grid of pushes"));
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : io::kExitInput;
+    }
+    return *run_app ? run() : sweep();
   });
 }
