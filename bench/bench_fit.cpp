@@ -92,12 +92,12 @@ void run_fit(benchmark::State& state, fit::ProblemKind p, const fit::FitOptions&
 void BM_FitJoint10s(benchmark::State& state) { run_fit(state, fit::ProblemKind::Joint, {}); }
 void BM_FitJoint10sZmp(benchmark::State& state) {
   fit::FitOptions o;
-  o.joint_targets.zmp = true;
+  o.joint.targets.zmp = true;
   run_fit(state, fit::ProblemKind::Joint, o);
 }
 void BM_FitJoint10sCom(benchmark::State& state) {
   fit::FitOptions o;
-  o.joint_targets.com = true;
+  o.joint.targets.com = true;
   run_fit(state, fit::ProblemKind::Joint, o);
 }
 void BM_FitLpf10s(benchmark::State& state) { run_fit(state, fit::ProblemKind::Lpf, {}); }

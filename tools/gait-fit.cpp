@@ -1,5 +1,6 @@
 // gait-fit: identify the estimator LPF cut-off and the feedback poles from push logs.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -37,6 +38,12 @@ int main(int argc, char** argv) {
     bool no_sidecar = false, delay = false, no_push_check = false, quiet = false;
     double max_delay = 0.05, push_threshold = 0, max_rel = 0.5, shooting = 0.5;
     int max_iter = 100, zmp_lag = 1;
+    using fit::ProblemKind;
+    // the options of some problems only (the others apply to every problem)
+    std::vector<std::pair<CLI::Option*, std::vector<ProblemKind>>> scoped;
+    auto only = [&](CLI::Option* o, std::vector<ProblemKind> problems) { scoped.push_back({o, std::move(problems)}); };
+    const std::vector<ProblemKind> lpf{ProblemKind::Lpf}, joint{ProblemKind::Joint};
+    const std::vector<ProblemKind> feedback{ProblemKind::Poles, ProblemKind::Joint};
     app.add_option("PROBLEM", problem, "lpf, poles or joint")->required()->check(CLI::IsMember({"lpf", "poles", "joint"}));
     app.add_option("LOG", logs, "log CSV files (several logs share the parameters)")->required();
     app.add_option("--robot", robot_file, "robot document (gaitkit.robot/1); default: the sidecar's");
@@ -46,31 +53,40 @@ int main(int argc, char** argv) {
     app.add_option("-o,--output", out, "fit document (gaitkit.fit/1), or - for stdout (default)");
     app.add_option("--residuals", residuals, "residual CSV: measured, fitted and residual per channel");
     app.add_option("--loss", loss, "robust loss: huber[:k] (default k 1.345), cauchy[:k] (2.385) or none; k in robust sigmas");
-    app.add_option("--target", target,
-                   "lpf: auto, fext or pdis; joint: auto (zmp_cmd if logged, else zmp, else com) or a list of "
-                   "zmp_cmd|zmp, com");
-    app.add_option("--zmp-lag", zmp_lag, "joint --target zmp: samples from a ZMP command to its measurement (gait-sim: 1)")
-        ->check(CLI::NonNegativeNumber);
-    app.add_option("--zmp-source", zmp_source,
-                   "joint --target zmp: measured ZMP from the ankle wrenches and the walk's contacts (wrenches), "
-                   "the log's zmp columns (log), or auto (wrenches when the walk is known)")
-        ->check(CLI::IsMember({"auto", "wrenches", "log"}));
-    app.add_option("--shooting", shooting,
-                   "joint --target com: restart the simulated COG from the logged state every so many s (0: never)")
-        ->check(CLI::NonNegativeNumber);
-    app.add_option("--gains", gains,
-                   "poles -> gains of the controller: sampled (sampled-data gains placing the poles exactly at the "
-                   "control period, as gait-sim) or continuous (formula (9))")
-        ->check(CLI::IsMember({"sampled", "continuous"}));
-    app.add_option("--cmd-timing", cmd_timing,
-                   "the logged ZMP command is p_ideal + pd before (gait-sim) or after the tick's update pd += u dt")
-        ->check(CLI::IsMember({"before", "after"}));
-    app.add_flag("--delay", delay, "lpf: also fit a pure delay (whole samples, 0..--max-delay)");
-    app.add_option("--max-delay", max_delay, "lpf: longest delay scanned, s")->check(CLI::NonNegativeNumber);
-    app.add_option("--shape", shape, "poles: real, complex (one conjugate pair) or auto (both, lower cost)")
-        ->check(CLI::IsMember({"auto", "real", "complex"}));
+    only(app.add_option("--target", target,
+                        "lpf: auto, fext or pdis; joint: auto (zmp_cmd if logged, else zmp, else com) or a list of "
+                        "zmp_cmd|zmp, com"),
+         {ProblemKind::Lpf, ProblemKind::Joint});
+    only(app.add_option("--zmp-lag", zmp_lag, "joint --target zmp: samples from a ZMP command to its measurement (gait-sim: 1)")
+             ->check(CLI::NonNegativeNumber),
+         joint);
+    only(app.add_option("--zmp-source", zmp_source,
+                        "joint --target zmp: measured ZMP from the ankle wrenches and the walk's contacts (wrenches), "
+                        "the log's zmp columns (log), or auto (wrenches when the walk is known)")
+             ->check(CLI::IsMember({"auto", "wrenches", "log"})),
+         joint);
+    only(app.add_option("--shooting", shooting,
+                        "joint --target com: restart the simulated COG from the logged state every so many s (0: never)")
+             ->check(CLI::NonNegativeNumber),
+         joint);
+    only(app.add_option("--gains", gains,
+                        "poles, joint: poles -> gains of the controller: sampled (sampled-data gains placing the poles "
+                        "exactly at the control period, as gait-sim) or continuous (formula (9))")
+             ->check(CLI::IsMember({"sampled", "continuous"})),
+         feedback);
+    only(app.add_option("--cmd-timing", cmd_timing,
+                        "poles, joint: the logged ZMP command is p_ideal + pd before (gait-sim) or after the tick's "
+                        "update pd += u dt")
+             ->check(CLI::IsMember({"before", "after"})),
+         feedback);
+    only(app.add_flag("--delay", delay, "lpf: also fit a pure delay (whole samples, 0..--max-delay)"), lpf);
+    only(app.add_option("--max-delay", max_delay, "lpf: longest delay scanned, s")->check(CLI::NonNegativeNumber), lpf);
+    only(app.add_option("--shape", shape, "poles, joint: real, complex (one conjugate pair) or auto (both, lower cost)")
+             ->check(CLI::IsMember({"auto", "real", "complex"})),
+         feedback);
     app.add_option("--window", window, "fit only samples with a <= t <= b: a:b (s)");
-    app.add_flag("--no-push-check", no_push_check, "report the poles even when no push is detected");
+    only(app.add_flag("--no-push-check", no_push_check, "poles, joint: report the poles even when no push is detected"),
+         feedback);
     app.add_option("--push-threshold", push_threshold, "push detection threshold on the 50 ms mean of F_ext, N (0: auto)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--max-rel-std", max_rel, "a parameter whose std exceeds this fraction of its value is not identified")
@@ -83,46 +99,36 @@ int main(int argc, char** argv) {
       return app.exit(e) == 0 ? 0 : io::kExitInput;
     }
 
+    const ProblemKind kind = fit::problem_from_string(problem);
+    for (const auto& [option, problems] : scoped)
+      if (option->count() > 0 && std::find(problems.begin(), problems.end(), kind) == problems.end())
+        throw InputError(std::string("gait-fit: ") + option->get_name() + " is an option of the " +
+                         fit::to_string(problems[0]) +
+                         (problems.size() > 1 ? std::string(" and ") + fit::to_string(problems[1]) + " problems"
+                                              : std::string(" problem")) +
+                         ", not of " + fit::to_string(kind));
     fit::FitOptions opt;
-    const fit::ProblemKind kind = fit::problem_from_string(problem);
-    opt.loss = fit::loss_from_string(loss);
-    if (kind == fit::ProblemKind::Lpf) {
-      if (target == "auto") opt.lpf_target = fit::LpfTarget::Auto;
-      else if (target == "fext") opt.lpf_target = fit::LpfTarget::Fext;
-      else if (target == "pdis") opt.lpf_target = fit::LpfTarget::Pdis;
-      else throw InputError("--target: lpf expects auto, fext or pdis, got '" + target + "'");
-    } else if (kind == fit::ProblemKind::Joint) {
-      opt.joint_targets = fit::targets_from_string(target);
-    } else if (target != "auto") {
-      throw InputError("--target: the poles problem has no target choice");
-    }
-    opt.fit_delay = delay;
-    opt.zmp_lag = zmp_lag;
-    opt.sampled_gains = gains == "sampled";
-    opt.cmd_before_update = cmd_timing == "before";
-    opt.shooting = shooting;
-    opt.zmp_source = zmp_source == "wrenches" ? fit::ZmpSource::Wrenches
-                     : zmp_source == "log"    ? fit::ZmpSource::Log
-                                              : fit::ZmpSource::Auto;
-    opt.max_delay = max_delay;
-    if (shape == "real") opt.shape = fit::PoleShape::Real;
-    if (shape == "complex") opt.shape = fit::PoleShape::Complex;
-    opt.require_push = !no_push_check;
-    opt.push_threshold = push_threshold;
-    opt.max_relative_std = max_rel;
-    opt.max_iterations = max_iter;
-    if (!window.empty()) {
-      const auto c = window.find(':');
-      try {
-        if (c == std::string::npos) throw std::invalid_argument("");
-        if (c > 0) opt.window_begin = std::stod(window.substr(0, c));
-        if (c + 1 < window.size()) opt.window_end = std::stod(window.substr(c + 1));
-      } catch (const std::exception&) {
-        throw InputError("--window: expected a:b in seconds (either may be empty), got '" + window + "'");
-      }
-      if (!(opt.window_begin < opt.window_end)) throw InputError("--window: expected a < b, got '" + window + "'");
-    }
-    if (!quiet) opt.progress = [](const std::string& s) { std::fprintf(stderr, "gait-fit: %s\n", s.c_str()); };
+    opt.common.loss = io::for_flag("--loss", [&] { return fit::loss_from_string(loss); });
+    opt.common.push_threshold = push_threshold;
+    opt.common.max_relative_std = max_rel;
+    opt.common.max_iterations = max_iter;
+    if (!window.empty()) io::for_flag("--window", [&] { fit::set_window(opt.common, window); });
+    if (!quiet) opt.common.progress = [](const std::string& s) { std::fprintf(stderr, "gait-fit: %s\n", s.c_str()); };
+    if (kind == ProblemKind::Lpf) opt.lpf.target = io::for_flag("--target", [&] { return fit::lpf_target_from_string(target); });
+    opt.lpf.fit_delay = delay;
+    opt.lpf.max_delay = max_delay;
+    opt.feedback.sampled_gains = gains == "sampled";
+    opt.feedback.cmd_before_update = cmd_timing == "before";
+    if (shape == "real") opt.feedback.shape = fit::PoleShape::Real;
+    if (shape == "complex") opt.feedback.shape = fit::PoleShape::Complex;
+    opt.feedback.require_push = !no_push_check;
+    if (kind == ProblemKind::Joint) opt.joint.targets = io::for_flag("--target", [&] { return fit::targets_from_string(target); });
+    opt.joint.zmp_lag = zmp_lag;
+    opt.joint.zmp_source = zmp_source == "wrenches" ? fit::ZmpSource::Wrenches
+                           : zmp_source == "log"    ? fit::ZmpSource::Log
+                                                    : fit::ZmpSource::Auto;
+    opt.joint.shooting = shooting;
+    const auto& progress = opt.common.progress;
 
     fit::ReadOptions ro;
     ro.sidecar = !no_sidecar;
@@ -135,8 +141,13 @@ int main(int argc, char** argv) {
     if (!walk_file.empty()) ro.walk = plan::load_footsteps(walk_file), ro.walk_source = walk_file;
     std::vector<fit::Log> data;
     for (std::size_t i = 0; i < logs.size(); ++i) {
-      if (opt.progress && logs.size() > 2) opt.progress("reading log " + std::to_string(i + 1) + "/" + std::to_string(logs.size()));
+      if (progress && logs.size() > 2) progress("reading log " + std::to_string(i + 1) + "/" + std::to_string(logs.size()));
       data.push_back(fit::read_log(logs[i], ro));
+      if (!data.back().robot)  // every problem needs the mass
+        throw InputError(data.back().source + ": no robot model (" +
+                         (no_sidecar ? "--no-sidecar ignores " + logs[i] + ".meta.json"
+                                     : "no sidecar " + logs[i] + ".meta.json with a robot") +
+                         "): give --robot");
     }
     const fit::FitResult res = fit::fit(kind, data, opt);
 

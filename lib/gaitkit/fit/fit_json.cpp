@@ -118,7 +118,7 @@ io::Json fit_to_json(const FitResult& r, const FitOptions& opt) {
   }
   j["logs"] = logs;
   j["notes"] = r.notes;
-  j["options"] = {{"max_relative_std", opt.max_relative_std}, {"require_push", opt.require_push}};
+  j["options"] = {{"max_relative_std", opt.common.max_relative_std}, {"require_push", opt.feedback.require_push}};
   return j;
 }
 

@@ -1,6 +1,7 @@
-// gait-fit: identification of the estimator cut-off and the feedback poles from push
-// logs (lib/gaitkit/fit). The logs are made by the simulator (sim::simulate) with known
-// parameters and realistic sensor noise (3 N on the forces, 0.05 m/s^2 on the IMU).
+// gait-fit's problems (lib/gaitkit/fit): recovery of known parameters from simulated logs
+// with realistic sensor noise (3 N on the forces, 0.05 m/s^2 on the IMU), identifiability,
+// the models' derivatives, user CSVs, the delay, several logs, and the options of each
+// problem.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
@@ -14,85 +15,25 @@
 #include "gaitkit/fit/problems.h"
 #include "gaitkit/fit/residuals.h"
 #include "gaitkit/io/json.h"
-#include "gaitkit/plan/footsteps.h"
-#include "gaitkit/plan/plan.h"
-#include "gaitkit/robot/robot_json.h"
-#include "gaitkit/sim/closed_loop.h"
+#include "support/fit_logs.h"
 #include "support/test_support.h"
 
 using namespace gaitkit;
-namespace fs = std::filesystem;
+using test::cd;
+using test::kOmega;
+using test::short_walk;
+using test::SimLog;
+using test::SimSpec;
+using test::simulate;
+using test::test_robot;
 
 namespace {
-
-using cd = std::complex<double>;
 
 struct Truth {
   const char* name;
   double g;
   std::vector<cd> poles;  // sorted by real part, then imaginary part
 };
-
-const robot::Robot& test_robot() {
-  static const robot::Robot r = robot::load_robot((test::source_dir() / "data/robots/robot.json").string());
-  return r;
-}
-
-/// A short rest walk (4.5 s with the settle time): 3 steps of 0.2 m.
-plan::Footsteps short_walk() {
-  const std::string js = R"({"schema":"gaitkit.footsteps/1","gravity":9.81,"com_height":0.8,
-    "timing":{"single_support":0.7,"double_support":0.1,"rest_start":0.5,"rest_end":0.5},
-    "start":{"phase":"rest"},"steps":[
-      {"side":"left","position":[0.0,0.095,0.0]},{"side":"right","position":[0.0,-0.095,0.0]},
-      {"side":"left","position":[0.2,0.095,0.0]},{"side":"right","position":[0.4,-0.095,0.0]},
-      {"side":"left","position":[0.4,0.095,0.0]}]})";
-  return plan::footsteps_from_document(io::parse_document(js, "short.json", "footsteps"));
-}
-
-plan::Footsteps straight_walk() { return plan::load_footsteps((test::source_dir() / "data/plans/straight.json").string()); }
-
-struct SimLog {
-  std::vector<sim::Tick> ticks;
-  fit::Log log;
-  sim::SimResult result;
-};
-
-struct SimSpec {
-  double g = 20;
-  std::vector<cd> poles;
-  double magnitude = 60, direction_deg = 30;  // push; magnitude 0: none
-  int step = 2;
-  double force_noise = 3, imu_noise = 0.05, torque_noise = 0;
-  std::uint64_t seed = 1;
-  bool long_walk = false;
-};
-
-SimLog simulate(const SimSpec& s) {
-  const plan::Footsteps walk = s.long_walk ? straight_walk() : short_walk();
-  sim::SimConfig cfg;
-  cfg.strategy = sim::Strategy::Feedback;
-  cfg.lpf_cutoff = s.g;
-  if (!s.poles.empty()) cfg.poles = control::Poles{s.poles[0], s.poles[1], s.poles[2]};
-  cfg.sensors.force = {s.force_noise, 0, 0};
-  cfg.sensors.torque = {s.torque_noise, 0, 0};
-  cfg.sensors.imu = {s.imu_noise, 0, 0};
-  cfg.sensors.seed = s.seed;
-  std::optional<sim::SimPush> push;
-  if (s.magnitude > 0) {
-    std::ostringstream js;
-    js << R"({"schema":"gaitkit.push/1","onset":{"step":)" << s.step << R"(,"fraction":0.1},"duration":0.1,)"
-       << R"("profile":"rectangle","magnitude":)" << s.magnitude << R"(,"direction_deg":)" << s.direction_deg
-       << R"(,"height":0.8})";
-    push = sim::sim_push_from_document(io::parse_document(js.str(), "push.json", "push"), "push.json",
-                                       plan::plan_analytic(walk));
-  }
-  SimLog out;
-  out.result = sim::simulate(walk, test_robot(), push, cfg, [&](const sim::Tick& t) { out.ticks.push_back(t); });
-  out.log = fit::log_from_ticks(out.ticks, test_robot(), walk, "sim");
-  return out;
-}
-
-const double kOmega = std::sqrt(9.81 / 0.8);
 
 std::vector<Truth> truths() {
   return {{"default", 20.0, {-20.0, -kOmega, -0.5}},
@@ -205,10 +146,10 @@ TEST(FitNoise, StdConsistentWithErrorsOverSeeds) {
     const SimLog s = simulate(spec);
     const double tp = push_onset(s.ticks);
     fit::FitOptions opt;
-    opt.joint_targets.zmp = true;
-    opt.window_begin = last_saturation_before(s.ticks, tp) + 0.05;
-    ASSERT_LT(opt.window_begin, tp);
-    ASSERT_FALSE(saturated_after(s.ticks, opt.window_begin)) << "the ZMP saturates after the push: the test is invalid";
+    opt.joint.targets.zmp = true;
+    opt.common.window_begin = last_saturation_before(s.ticks, tp) + 0.05;
+    ASSERT_LT(opt.common.window_begin, tp);
+    ASSERT_FALSE(saturated_after(s.ticks, opt.common.window_begin)) << "the ZMP saturates after the push: the test is invalid";
     const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {s.log}, opt);
     ASSERT_TRUE(r.converged);
     ASSERT_EQ(r.shape, fit::PoleShape::Real);
@@ -335,172 +276,6 @@ TEST(FitGradients, AutodiffMatchesFiniteDifferences) {
   }
 }
 
-// --------------------------------------------------------------------------------------
-// Logs on disk: gait-sim CSV + sidecar, user CSV with a column map, corrupt logs
-// --------------------------------------------------------------------------------------
-
-namespace {
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-void write_push(const fs::path& p, double magnitude = 60) {
-  test::write_file(p, R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,)"
-                      R"("profile":"rectangle","magnitude":)" +
-                          std::to_string(magnitude) + R"(,"direction_deg":20,"height":0.8})");
-}
-
-fs::path gait_sim_log(const test::TempDir& dir, const std::string& name, const std::string& extra = "") {
-  write_push(dir / "push.json");
-  const fs::path log = dir / name;
-  const auto r = test::run(q(test::tool("gait-sim")) + " run " + q(test::source_dir() / "data/plans/straight.json") +
-                           " --robot " + q(test::source_dir() / "data/robots/robot.json") + " --push " +
-                           q(dir / "push.json") + " --strategy feedback --force-noise 3 --imu-noise 0.05 " + extra +
-                           " -o " + q(log) + " --summary " + q(dir / (name + ".summary.json")));
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return log;
-}
-}  // namespace
-
-TEST(FitCli, SidecarParametersAreNeverRead) {
-  test::TempDir dir;
-  const fs::path log = gait_sim_log(dir, "log.csv", "--poles -1,-5,-15 --lpf-cutoff 12");
-  const auto a = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "a.json"));
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  // remove the controller (and the push) from the sidecar: the same answer
-  io::Json meta = io::Json::parse(test::read_file(log.string() + ".meta.json"));
-  ASSERT_TRUE(meta.contains("controller"));
-  meta.erase("controller");
-  meta.erase("push");
-  test::write_file(log.string() + ".meta.json", meta.dump());
-  const auto b = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "b.json"));
-  ASSERT_EQ(b.exit_code, 0) << b.err;
-  io::Json ja = io::Json::parse(test::read_file(dir / "a.json")), jb = io::Json::parse(test::read_file(dir / "b.json"));
-  EXPECT_EQ(ja["lpf_cutoff_radps"], jb["lpf_cutoff_radps"]);
-  EXPECT_EQ(ja["poles"], jb["poles"]);
-  EXPECT_NEAR(ja["lpf_cutoff_radps"]["value"].get<double>(), 12.0, 12.0 * 0.02);
-  const double want[3] = {-15, -5, -1};
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ja["poles"][std::size_t(i)]["value"].get<double>(), want[i], 0.05 * std::abs(want[i]));
-  EXPECT_NO_THROW(io::parse_document(test::read_file(dir / "a.json"), "a.json", "fit"));
-  // without a sidecar and without --robot: exit 2, saying what is missing
-  fs::remove(log.string() + ".meta.json");
-  const auto c = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "c.json"));
-  EXPECT_EQ(c.exit_code, 2);
-  EXPECT_NE(c.err.find("--robot"), std::string::npos) << c.err;
-  EXPECT_FALSE(fs::exists(dir / "c.json"));
-  // --robot and --walk instead of the sidecar: the same answer
-  const auto d = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q --robot " +
-                           q(test::source_dir() / "data/robots/robot.json") + " --walk " +
-                           q(test::source_dir() / "data/plans/straight.json") + " -o " + q(dir / "d.json") +
-                           " --residuals " + q(dir / "res.csv"));
-  ASSERT_EQ(d.exit_code, 0) << d.err;
-  EXPECT_EQ(ja["poles"], io::Json::parse(test::read_file(dir / "d.json"))["poles"]);
-  const std::string res = test::read_file(dir / "res.csv");
-  EXPECT_EQ(res.rfind("log,t_s,zmp_cmd_x_meas_m,zmp_cmd_x_fit_m,zmp_cmd_x_res_m,", 0), 0u) << res.substr(0, 200);
-}
-
-TEST(FitCli, HelpStartsWithAnExampleAndBadInputExits2) {
-  const auto h = test::run(q(test::tool("gait-fit")) + " --help");
-  EXPECT_EQ(h.exit_code, 0);
-  EXPECT_EQ(h.out.rfind("Example", 0), 0u) << h.out.substr(0, 100);
-  const auto u = test::run(q(test::tool("gait-fit")) + " banana x.csv");
-  EXPECT_EQ(u.exit_code, 2);
-  const auto l = test::run(q(test::tool("gait-fit")) + " lpf /nonexistent/log.csv");
-  EXPECT_EQ(l.exit_code, 2);
-}
-
-TEST(FitCli, NonConvergedFitExits3) {
-  test::TempDir dir;
-  const fs::path log = gait_sim_log(dir, "log.csv");
-  const auto r = test::run(q(test::tool("gait-fit")) + " joint " + q(log) +
-                           " --target zmp --max-iterations 1 -q -o " + q(dir / "fit.json"));
-  EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
-  ASSERT_TRUE(fs::exists(dir / "fit.json"));  // written, with converged false
-  EXPECT_FALSE(io::Json::parse(test::read_file(dir / "fit.json"))["converged"].get<bool>());
-}
-
-namespace {
-/// Rewrites a CSV: the cell of `column` in data row `row` (1-based) set to `value`.
-std::string set_cell(const std::string& csv, const std::string& column, std::size_t row, const std::string& value) {
-  std::istringstream in(csv);
-  std::string line, out;
-  std::getline(in, line);
-  out += line + "\n";
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) names.push_back(c);
-  }
-  const std::size_t ci = std::size_t(std::find(names.begin(), names.end(), column) - names.begin());
-  std::size_t r = 0;
-  while (std::getline(in, line)) {
-    ++r;
-    if (r == row) {
-      std::vector<std::string> f;
-      std::stringstream ss(line);
-      std::string c;
-      while (std::getline(ss, c, ',')) f.push_back(c);
-      f[ci] = value;
-      line.clear();
-      for (std::size_t i = 0; i < f.size(); ++i) line += (i ? "," : "") + f[i];
-    }
-    out += line + "\n";
-  }
-  return out;
-}
-}  // namespace
-
-TEST(FitLogs, CorruptLogsAreRejectedNamingColumnAndRow) {
-  test::TempDir dir;
-  const fs::path log = gait_sim_log(dir, "log.csv");
-  const std::string csv = test::read_file(log);
-  const std::string meta = test::read_file(log.string() + ".meta.json");
-  auto run_on = [&](const std::string& text, const std::string& problem) {
-    const fs::path p = dir / "bad.csv";
-    test::write_file(p, text);
-    test::write_file(p.string() + ".meta.json", meta);
-    return test::run(q(test::tool("gait-fit")) + " " + problem + " " + q(p) + " -q -o " + q(dir / "out.json"));
-  };
-  {  // NaN in a needed column
-    const auto r = run_on(set_cell(csv, "com_x_m", 1500, "nan"), "joint --target com");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("line 1501"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("'com_x_m'"), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(dir / "out.json"));
-  }
-  {  // NaN in a sensor column
-    const auto r = run_on(set_cell(csv, "imu_ay_mps2", 42, "NaN"), "lpf");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("line 43"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("'imu_ay_mps2'"), std::string::npos) << r.err;
-  }
-  {  // non-monotonic time
-    const auto r = run_on(set_cell(csv, "t_s", 300, "0.1"), "poles");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("line 301"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("'t_s'"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("time not increasing"), std::string::npos) << r.err;
-  }
-  {  // missing column
-    std::string text = csv;
-    const std::size_t p = text.find("imu_ax_mps2");
-    text.replace(p, 11, "imu_zz_mps2");
-    const auto r = run_on(text, "lpf");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("'imu_ax_mps2'"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("missing"), std::string::npos) << r.err;
-  }
-  {  // a short row
-    std::string text = csv;
-    std::size_t p = 0;
-    for (int i = 0; i < 10; ++i) p = text.find('\n', p) + 1;
-    text.insert(p, "0.5,SS,1\n");
-    const auto r = run_on(text, "lpf");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("line 11"), std::string::npos) << r.err;
-  }
-}
-
 TEST(FitLogs, UserCsvWithColumnMapAndUnits) {
   // the same log in other column names and units (ms, kN, mm, g0): the same fit
   SimSpec spec;
@@ -582,8 +357,8 @@ TEST(FitLpf, RecoversAPureDelay) {
     }
   }
   fit::FitOptions opt;
-  opt.fit_delay = true;
-  opt.max_delay = 0.01;
+  opt.lpf.fit_delay = true;
+  opt.lpf.max_delay = 0.01;
   const fit::FitResult r = fit::fit(fit::ProblemKind::Lpf, {log}, opt);
   ASSERT_TRUE(r.delay_samples);
   EXPECT_EQ(*r.delay_samples, delay);
@@ -618,4 +393,50 @@ TEST(FitMultiLog, LogsShareTheParametersAndPdisTargetWorks) {
   const fit::FitResult p = fit::fit(fit::ProblemKind::Lpf, {lp}, quiet_options());
   EXPECT_EQ(p.channels[0].name, "pdis_x");
   EXPECT_NEAR(*p.lpf_cutoff, 12.0, 0.24);
+}
+
+// --------------------------------------------------------------------------------------
+// Each problem reads its own options: the blocks of the other problems change nothing
+// --------------------------------------------------------------------------------------
+
+TEST(FitOptions, EachProblemReadsOnlyItsOwnOptions) {
+  const SimLog s = simulate(SimSpec{});
+  const std::vector<fit::Log> logs{s.log};
+  fit::FitOptions base;
+  // lpf: the feedback and joint blocks set otherwise
+  fit::FitOptions other = base;
+  other.feedback.sampled_gains = false;
+  other.feedback.cmd_before_update = false;
+  other.feedback.shape = fit::PoleShape::Complex;
+  other.feedback.require_push = false;
+  other.joint.targets.com = true;
+  other.joint.zmp_lag = 3;
+  other.joint.zmp_source = fit::ZmpSource::Log;
+  other.joint.shooting = 0;
+  const fit::FitResult a = fit::fit(fit::ProblemKind::Lpf, logs, base);
+  const fit::FitResult b = fit::fit(fit::ProblemKind::Lpf, logs, other);
+  // (the document echoes require_push: written with the same options)
+  EXPECT_EQ(fit::fit_to_json(a, base).dump(), fit::fit_to_json(b, base).dump());
+  // poles: the lpf and joint blocks set otherwise
+  other = base;
+  other.lpf.target = fit::LpfTarget::Pdis;
+  other.lpf.fit_delay = true;
+  other.lpf.max_delay = 0.02;
+  other.lpf.flat_force = 1e9;
+  other.joint = fit::FitOptions{}.joint;
+  other.joint.targets.zmp = true;
+  other.joint.zmp_lag = 0;
+  const fit::FitResult c = fit::fit(fit::ProblemKind::Poles, logs, base);
+  const fit::FitResult d = fit::fit(fit::ProblemKind::Poles, logs, other);
+  EXPECT_EQ(fit::fit_to_json(c, base).dump(), fit::fit_to_json(d, base).dump());
+  // joint: the lpf block set otherwise
+  other = base;
+  other.lpf.target = fit::LpfTarget::Pdis;
+  other.lpf.fit_delay = true;
+  other.lpf.flat_force = 1e9;
+  const fit::FitResult e = fit::fit(fit::ProblemKind::Joint, logs, base);
+  const fit::FitResult f = fit::fit(fit::ProblemKind::Joint, logs, other);
+  EXPECT_EQ(fit::fit_to_json(e, base).dump(), fit::fit_to_json(f, base).dump());
+  // the per-problem entry points take exactly those blocks
+  EXPECT_EQ(fit::fit_to_json(fit::fit_lpf(logs, base.common, base.lpf), base).dump(), fit::fit_to_json(a, base).dump());
 }

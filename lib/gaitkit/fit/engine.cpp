@@ -1,0 +1,213 @@
+#include "gaitkit/fit/engine.h"
+
+namespace gaitkit::fit {
+
+ceres::CallbackReturnType Progress::operator()(const ceres::IterationSummary& s) {
+  if (opt_.progress) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ > std::chrono::milliseconds(500)) {
+      last_ = now;
+      std::ostringstream o;
+      o << what_ << ": iteration " << s.iteration << ", cost " << s.cost;
+      opt_.progress(o.str());
+    }
+  }
+  return ceres::SOLVER_CONTINUE;
+}
+
+std::unique_ptr<ceres::LossFunction> make_loss(const Loss& l) {
+  switch (l.kind) {
+    case LossKind::Huber: return std::make_unique<ceres::HuberLoss>(l.scale);
+    case LossKind::Cauchy: return std::make_unique<ceres::CauchyLoss>(l.scale);
+    default: return nullptr;
+  }
+}
+
+ceres::Solver::Options solver_options(const CommonOptions& opt) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = opt.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  return so;
+}
+
+int iterations_of(const ceres::Solver::Summary& s) { return s.num_successful_steps + s.num_unsuccessful_steps; }
+
+bool converged(const ceres::Solver::Summary& s) {
+  return s.termination_type == ceres::CONVERGENCE || s.termination_type == ceres::USER_SUCCESS;
+}
+
+// 1.4826 MAD of the residuals; the RMS for (nearly) exact data, the measured RMS (or 1)
+// when even that vanishes.
+std::vector<double> robust_scales(const std::vector<std::vector<double>>& residuals,
+                                  const std::vector<std::vector<double>>& measured) {
+  std::vector<double> scale(residuals.size(), 1.0);
+  for (std::size_t c = 0; c < residuals.size(); ++c) {
+    const auto& r = residuals[c];
+    double rms_m = 0, rms_r = 0;
+    for (double v : measured[c]) rms_m += v * v;
+    for (double v : r) rms_r += v * v;
+    rms_m = std::sqrt(rms_m / double(std::max<std::size_t>(1, r.size())));
+    rms_r = std::sqrt(rms_r / double(std::max<std::size_t>(1, r.size())));
+    double s = mad_sigma(r);
+    if (!(s > 1e-9 * rms_m)) s = std::max(rms_r, 1e-9 * rms_m);  // (nearly) exact data
+    if (!(s > 0)) s = rms_m > 0 ? rms_m : 1.0;
+    scale[c] = s;
+  }
+  return scale;
+}
+
+void fill_summary(FitResult& res, const ceres::Solver::Summary& final, std::size_t residuals, PoleShape shape,
+                  const std::vector<double>& start_costs, int total_iterations) {
+  res.shape = shape;
+  res.cost = final.final_cost;
+  res.iterations = iterations_of(final);
+  res.total_iterations = total_iterations;
+  res.converged = converged(final);
+  res.termination = ceres::TerminationTypeToString(final.termination_type);
+  res.message = final.message;
+  res.residuals = residuals;
+  res.start_costs = start_costs;
+}
+
+namespace {
+
+/// Physical parameters of theta: names, values, d value / d theta (all are +-exp(theta)).
+struct Phys {
+  std::vector<std::string> names;
+  std::vector<double> value, deriv;
+};
+
+/// By slot of theta (layout); values NaN without theta (names only).
+Phys physical(const ParameterLayout& layout, int P, const double* th, PoleShape shape) {
+  Phys ph;
+  ph.names.resize(std::size_t(P));
+  ph.value.assign(std::size_t(P), NAN);
+  ph.deriv.assign(std::size_t(P), NAN);
+  auto set = [&](int slot, std::string name, double value) {
+    ph.names[std::size_t(slot)] = std::move(name);
+    ph.value[std::size_t(slot)] = ph.deriv[std::size_t(slot)] = value;
+  };
+  auto e = [&](int slot) { return th ? std::exp(th[slot]) : NAN; };
+  if (layout.lpf) set(*layout.lpf, "lpf_cutoff_radps", e(*layout.lpf));
+  if (!layout.poles) return ph;
+  const int p = *layout.poles;
+  if (shape == PoleShape::Real) {
+    // theta is sorted descending (canonical): pole1 is the most negative
+    for (int i = 0; i < 3; ++i) set(p + i, "pole" + std::to_string(i + 1), -e(p + i));
+  } else {
+    set(p, "pole_pair_re", -e(p));
+    set(p + 1, "pole_pair_im", e(p + 1));
+    set(p + 2, "pole_real", -e(p + 2));
+  }
+  return ph;
+}
+
+// Autocorrelated residuals (model error or noise integrated by the model) carry fewer
+// independent samples than N: AR(1) correction of the covariance, (1 + rho) / (1 - rho),
+// when the lag-1 autocorrelation of the residuals is clearly not white (rho > 0.2).
+void correct_for_autocorrelation(FitResult& res, CovarianceOut& cov) {
+  double num = 0, den = 0;
+  const std::size_t C = res.channels.size();
+  for (const auto& l : res.logs)
+    for (std::size_t c = 0; c < C && C > 0; ++c)
+      for (std::size_t k = 0; k < l.t.size(); ++k) {
+        const double e = l.fitted[k * C + c] - l.measured[k * C + c];
+        den += e * e;
+        if (k > 0) num += e * (l.fitted[(k - 1) * C + c] - l.measured[(k - 1) * C + c]);
+      }
+  res.residual_autocorrelation = den > 0 ? num / den : 0;
+  if (res.residual_autocorrelation > 0.2 && cov.ok) {
+    const double rho = std::min(res.residual_autocorrelation, 0.9999);
+    res.std_inflation = std::sqrt((1 + rho) / (1 - rho));
+    cov.cov *= (1 + rho) / (1 - rho);
+    std::ostringstream n;
+    n << "residuals are autocorrelated (lag-1 " << rho << "): standard deviations inflated by "
+      << res.std_inflation << " (AR(1) effective sample size); a strongly coloured residual means the model "
+      << "does not explain the data, treat the estimates with care";
+    res.notes.push_back(n.str());
+  }
+}
+
+void fill_poles(FitResult& res, const double* pt, PoleShape shape, const ParameterLayout& layout,
+                const std::vector<double>& sd, const std::vector<bool>& ident) {
+  const std::size_t po = std::size_t(*layout.poles);
+  std::array<double, 3> re, im;
+  poles_of_theta(pt, shape, re, im);
+  res.poles.clear();
+  if (shape == PoleShape::Real) {
+    for (std::size_t i = 0; i < 3; ++i) res.poles.push_back({re[i], 0, sd[po + i], 0});
+  } else {
+    res.poles.push_back({re[0], -std::abs(im[0]), sd[po], sd[po + 1]});
+    res.poles.push_back({re[0], std::abs(im[0]), sd[po], sd[po + 1]});
+    res.poles.push_back({re[2], 0, sd[po + 2], 0});
+  }
+  std::stable_sort(res.poles.begin(), res.poles.end(),
+                   [](const Pole& a, const Pole& b) { return a.re != b.re ? a.re < b.re : a.im < b.im; });
+  res.poles_identifiable = true;
+  for (std::size_t i = 0; i < 3; ++i) res.poles_identifiable = res.poles_identifiable && ident[po + i];
+  res.gains = layout.gain.gains(pt, shape);
+}
+
+// correlation of the identified parameters
+void fill_correlation(FitResult& res, const Phys& ph, const CovarianceOut& cov, const std::vector<bool>& ident) {
+  std::vector<int> idx;
+  for (std::size_t p = 0; p < ident.size(); ++p)
+    if (ident[p]) idx.push_back(int(p));
+  if (!cov.ok) return;
+  res.correlation.resize(long(idx.size()), long(idx.size()));
+  for (std::size_t a = 0; a < idx.size(); ++a) {
+    res.correlation_names.push_back(ph.names[std::size_t(idx[a])]);
+    for (std::size_t b = 0; b < idx.size(); ++b) {
+      const int i = idx[a], j = idx[b];
+      const double sgn = (ph.deriv[std::size_t(i)] < 0) != (ph.deriv[std::size_t(j)] < 0) ? -1.0 : 1.0;
+      res.correlation(long(a), long(b)) = sgn * cov.cov(i, j) / std::sqrt(cov.cov(i, i) * cov.cov(j, j));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> parameter_names(const ParameterLayout& layout, int P, PoleShape shape) {
+  return physical(layout, P, nullptr, shape).names;
+}
+
+void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, const ParameterLayout& layout,
+                    CovarianceOut& cov, const CommonOptions& opt) {
+  const Phys ph = physical(layout, P, th, shape);
+  res.sigma_scale = cov.sigma_scale;
+  correct_for_autocorrelation(res, cov);
+  const std::size_t n = std::size_t(P);
+  std::vector<double> sd(n, NAN);
+  if (cov.ok)
+    for (std::size_t p = 0; p < n; ++p) sd[p] = std::abs(ph.deriv[p]) * std::sqrt(cov.cov(long(p), long(p)));
+  std::vector<bool> ident(n, true);
+  for (std::size_t p = 0; p < n; ++p) {
+    const bool excited = layout.excited(int(p));
+    if (!excited) ident[p] = false;
+    if (!cov.ok || cov.null_param[p]) ident[p] = false;
+    if (cov.ok && !(sd[p] <= opt.max_relative_std * std::abs(ph.value[p]))) {
+      if (ident[p] || excited) {
+        std::ostringstream o;
+        o << ph.names[p] << ": standard deviation " << sd[p] << " exceeds " << opt.max_relative_std * 100
+          << " % of the value " << ph.value[p];
+        res.notes.push_back(o.str());
+      }
+      ident[p] = false;
+    }
+  }
+  for (std::size_t p = 0; p < n; ++p) res.parameters.push_back({ph.names[p], ph.value[p], sd[p], ident[p]});
+  if (layout.lpf) {
+    res.lpf_cutoff = ph.value[std::size_t(*layout.lpf)];
+    res.lpf_cutoff_std = sd[std::size_t(*layout.lpf)];
+  }
+  if (layout.poles) fill_poles(res, th + *layout.poles, shape, layout, sd, ident);
+  fill_correlation(res, ph, cov, ident);
+}
+
+}  // namespace gaitkit::fit
