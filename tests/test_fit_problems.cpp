@@ -402,41 +402,34 @@ TEST(FitMultiLog, LogsShareTheParametersAndPdisTargetWorks) {
 TEST(FitOptions, EachProblemReadsOnlyItsOwnOptions) {
   const SimLog s = simulate(SimSpec{});
   const std::vector<fit::Log> logs{s.log};
-  fit::FitOptions base;
-  // lpf: the feedback and joint blocks set otherwise
-  fit::FitOptions other = base;
-  other.feedback.sampled_gains = false;
-  other.feedback.cmd_before_update = false;
-  other.feedback.shape = fit::PoleShape::Complex;
-  other.feedback.require_push = false;
-  other.joint.targets.com = true;
-  other.joint.zmp_lag = 3;
-  other.joint.zmp_source = fit::ZmpSource::Log;
-  other.joint.shooting = 0;
-  const fit::FitResult a = fit::fit(fit::ProblemKind::Lpf, logs, base);
-  const fit::FitResult b = fit::fit(fit::ProblemKind::Lpf, logs, other);
-  // (the document echoes require_push: written with the same options)
-  EXPECT_EQ(fit::fit_to_json(a, base).dump(), fit::fit_to_json(b, base).dump());
-  // poles: the lpf and joint blocks set otherwise
-  other = base;
-  other.lpf.target = fit::LpfTarget::Pdis;
-  other.lpf.fit_delay = true;
-  other.lpf.max_delay = 0.02;
-  other.lpf.flat_force = 1e9;
-  other.joint = fit::FitOptions{}.joint;
-  other.joint.targets.zmp = true;
-  other.joint.zmp_lag = 0;
-  const fit::FitResult c = fit::fit(fit::ProblemKind::Poles, logs, base);
-  const fit::FitResult d = fit::fit(fit::ProblemKind::Poles, logs, other);
-  EXPECT_EQ(fit::fit_to_json(c, base).dump(), fit::fit_to_json(d, base).dump());
-  // joint: the lpf block set otherwise
-  other = base;
-  other.lpf.target = fit::LpfTarget::Pdis;
-  other.lpf.fit_delay = true;
-  other.lpf.flat_force = 1e9;
-  const fit::FitResult e = fit::fit(fit::ProblemKind::Joint, logs, base);
-  const fit::FitResult f = fit::fit(fit::ProblemKind::Joint, logs, other);
-  EXPECT_EQ(fit::fit_to_json(e, base).dump(), fit::fit_to_json(f, base).dump());
+  const fit::FitOptions base;
+  // the same document with the base options and with `other` (written with the base
+  // options: the document echoes require_push)
+  auto same = [&](fit::ProblemKind kind, const fit::FitOptions& other) {
+    return fit::fit_to_json(fit::fit(kind, logs, base), base).dump() ==
+           fit::fit_to_json(fit::fit(kind, logs, other), base).dump();
+  };
+  fit::FitOptions feedback_and_joint = base;  // what lpf must not read
+  feedback_and_joint.feedback.sampled_gains = false;
+  feedback_and_joint.feedback.cmd_before_update = false;
+  feedback_and_joint.feedback.shape = fit::PoleShape::Complex;
+  feedback_and_joint.feedback.require_push = false;
+  feedback_and_joint.joint.targets.com = true;
+  feedback_and_joint.joint.zmp_lag = 3;
+  feedback_and_joint.joint.zmp_source = fit::ZmpSource::Log;
+  feedback_and_joint.joint.shooting = 0;
+  EXPECT_TRUE(same(fit::ProblemKind::Lpf, feedback_and_joint));
+  fit::FitOptions lpf_and_joint = base;  // what poles must not read
+  lpf_and_joint.lpf.target = fit::LpfTarget::Pdis;
+  lpf_and_joint.lpf.fit_delay = true;
+  lpf_and_joint.lpf.max_delay = 0.02;
+  lpf_and_joint.lpf.flat_force = 1e9;
+  lpf_and_joint.joint = feedback_and_joint.joint;
+  EXPECT_TRUE(same(fit::ProblemKind::Poles, lpf_and_joint));
+  fit::FitOptions lpf_only = base;  // what joint must not read
+  lpf_only.lpf = lpf_and_joint.lpf;
+  EXPECT_TRUE(same(fit::ProblemKind::Joint, lpf_only));
   // the per-problem entry points take exactly those blocks
-  EXPECT_EQ(fit::fit_to_json(fit::fit_lpf(logs, base.common, base.lpf), base).dump(), fit::fit_to_json(a, base).dump());
+  EXPECT_EQ(fit::fit_to_json(fit::fit_lpf(logs, base.common, base.lpf), base).dump(),
+            fit::fit_to_json(fit::fit(fit::ProblemKind::Lpf, logs, base), base).dump());
 }

@@ -10,6 +10,19 @@
 
 using namespace gaitkit;
 
+namespace {
+/// The message of the InputError f throws ("" when it throws none).
+template <class F>
+std::string input_error(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
 TEST(FitSignals, TimeStepsOfUniformAndJitteredGrids) {
   std::vector<double> t;
   for (int k = 0; k < 101; ++k) t.push_back(0.005 * k);
@@ -51,24 +64,16 @@ TEST(FitSignals, MeasuredZmpAgreesWithTheSimulator) {
   // without the walk there are no foot positions: an error in the words of the log
   fit::Log no_walk = s.log;
   no_walk.walk.reset();
-  try {
-    (void)fit::measured_zmp(no_walk, "test");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("needs the walk"), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
-  }
+  const std::string e = input_error([&] { (void)fit::measured_zmp(no_walk, "test"); });
+  EXPECT_NE(e.find("needs the walk"), std::string::npos) << e;
+  EXPECT_EQ(e.find("--"), std::string::npos) << e;
 }
 
 TEST(FitSignals, NoRobotIsAnErrorInDomainWords) {
   const test::SimLog s = test::simulate(test::SimSpec{});
   fit::Log log = s.log;
   log.robot.reset();
-  try {
-    (void)fit::log_context(log, "lpf");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "sim: no robot model: the log has no sidecar (sim.meta.json) with a robot and none "
-                                     "was given; needed by lpf for the mass");
-  }
+  EXPECT_EQ(input_error([&] { (void)fit::log_context(log, "lpf"); }),
+            "sim: no robot model: the log has no sidecar (sim.meta.json) with a robot and none was given; needed by "
+            "lpf for the mass");
 }
