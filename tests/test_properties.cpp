@@ -537,7 +537,7 @@ const std::vector<SimRun>& sim_runs() {
   return runs;
 }
 
-// Every numeric cell of a log row, in kLogHeader order (the phase text left out).
+// Every numeric cell of a log row, in log_header() order (the phase text left out).
 std::vector<double> tick_row(const sim::Tick& t) {
   std::vector<double> v{t.t, double(t.step)};
   for (const auto* p : {&t.ideal_x, &t.ideal_v, &t.ideal_p, &t.x, &t.v, &t.a, &t.p, &t.p_cmd, &t.p_meas})
@@ -552,7 +552,7 @@ std::vector<double> tick_row(const sim::Tick& t) {
   return v;
 }
 
-// The numeric column names of kLogHeader, in order.
+// The numeric column names of log_header(), in order.
 std::vector<std::string> numeric_columns() {
   std::vector<std::string> cols;
   std::stringstream ss(sim::log_header());
@@ -743,7 +743,7 @@ TEST(LogProperties, SimulatedCsvRoundTripsEveryNumericCellExactly) {
   const std::string csv = sim_csv(r, dir / "log.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')), sim::log_header());
   const std::vector<std::string> cols = numeric_columns();
-  ASSERT_EQ(cols.size(), tick_row(r.ticks.front()).size()) << "tick_row out of step with kLogHeader";
+  ASSERT_EQ(cols.size(), tick_row(r.ticks.front()).size()) << "tick_row out of step with log_header()";
   // Every numeric column through the reader: mapped onto the non-time signals, 38 at a time.
   const int per_map = fit::kSignalCount - 1;
   for (std::size_t first = 1; first < cols.size(); first += std::size_t(per_map)) {
