@@ -39,7 +39,6 @@ plan::Footsteps footsteps(const io::Json& j) {
 static void BM_Replan3Steps(benchmark::State& state) {
   plan::Footsteps f = footsteps(walk_json(4, "single"));
   react::PlacementOptions opt;
-  opt.carry_document = false;  // a controller's loop: nothing is written out
   react::Replanner replanner;  // workspace and result reused: no allocation after the first call
   react::Placement p;
   int k = 0;
@@ -53,8 +52,8 @@ static void BM_Replan3Steps(benchmark::State& state) {
 }
 BENCHMARK(BM_Replan3Steps);
 
-// The same through the one-shot place_footsteps (fresh workspace and result, the source
-// JSON document copied into the result as gait-react writes it).
+// The same through the one-shot place_footsteps (fresh workspace and result, as gait-react
+// calls it).
 static void BM_Replan3StepsOneShot(benchmark::State& state) {
   const plan::Footsteps f = footsteps(walk_json(4, "single"));
   react::PlacementOptions opt;

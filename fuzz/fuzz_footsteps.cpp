@@ -1,5 +1,5 @@
 // libFuzzer harness: footstep documents (gaitkit.footsteps/1).
-//   io::parse_document(schema "footsteps") -> plan::footsteps_from_document
+//   io::parse_document(schema "footsteps") -> plan::footsteps_document
 //   -> footsteps_to_json must read back -> plan::layout -> plan::plan_analytic -> Plan::at.
 #include <algorithm>
 #include <cmath>
@@ -20,17 +20,21 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text = fuzz::as_text(data, size);
   fuzz::expected_errors_only([&] {
     const io::Document doc = io::parse_document(text, "fuzz.json", "footsteps");
-    const plan::Footsteps f = plan::footsteps_from_document(doc);
+    const plan::FootstepsDocument source = plan::footsteps_document(doc);
+    const plan::Footsteps& f = source.walk;
 
-    // What the library writes, it reads back (gait-react / gait-sim write modified walks).
-    const std::string written = plan::footsteps_to_json(f).dump();
-    std::string why;
-    try {
-      (void)plan::footsteps_from_document(io::parse_document(written, "written.json", "footsteps"));
-    } catch (const InputError& e) {
-      why = e.what();
+    // What the library writes, it reads back (gait-react / gait-plan write walks over the
+    // blocks of their source, gait-sim without).
+    for (const io::Json& extra : {source.extra, io::Json::object()}) {
+      const std::string written = plan::footsteps_to_json(f, extra).dump();
+      std::string why;
+      try {
+        (void)plan::footsteps_from_document(io::parse_document(written, "written.json", "footsteps"));
+      } catch (const InputError& e) {
+        why = e.what();
+      }
+      if (!why.empty()) fuzz::property_failed("footsteps_to_json output does not read back", why + "\n  " + written);
     }
-    if (!why.empty()) fuzz::property_failed("footsteps_to_json output does not read back", why + "\n  " + written);
 
     if (f.steps.size() > kMaxSteps) return;
     const std::vector<plan::SegmentSpec> specs = plan::layout(f);

@@ -429,7 +429,7 @@ void expect_identical(const react::Placement& a, const react::Placement& b) {
   ASSERT_EQ(a.result.steps.size(), b.result.steps.size());
   for (std::size_t i = 0; i < a.result.steps.size(); ++i)
     EXPECT_TRUE(same_bits(a.result.steps[i].position, b.result.steps[i].position)) << "step " << i;
-  EXPECT_EQ(a.result.document, b.result.document);
+  EXPECT_EQ(a.result.qp_weights, b.result.qp_weights);
 }
 
 TEST(ReactProperties, ReusedReplannerGivesTheResultsOfPlaceFootsteps) {

@@ -61,7 +61,6 @@ TEST(ReplanAlloc, WarmReplannerDoesNotAllocate) {
   if (!GAITKIT_COUNT_MALLOC) GTEST_SKIP() << "malloc is owned by AddressSanitizer in this build: allocations not counted";
   const plan::Footsteps f = single_walk(4);
   react::PlacementOptions opt;
-  opt.carry_document = false;
   react::Replanner r;
   react::Placement out;
   r.place(f, opt, out);  // warm-up: sizes the workspace and the result

@@ -29,19 +29,22 @@ int main(int argc, char** argv) {
       return app.exit(e) == 0 ? 0 : gaitkit::io::kExitInput;
     }
     using namespace gaitkit;
-    const plan::Footsteps steps = plan::load_footsteps(input);
+    const plan::FootstepsDocument doc = plan::load_footsteps_document(input);
+    const plan::Footsteps& steps = doc.walk;
     const plan::Plan analytic = plan::plan_analytic(steps);
     if (!json_out.empty() && json_out == output) throw InputError("--json and -o name the same file");
     // Outputs are committed only once everything succeeded.
     std::unique_ptr<io::OutputFile> json_file;
     if (!json_out.empty()) {
       json_file = std::make_unique<io::OutputFile>(json_out);
-      json_file->write(plan::plan_to_json(analytic, &steps).dump(2) + "\n");
+      json_file->write(plan::plan_to_json(analytic, &steps, doc.extra).dump(2) + "\n");
     }
     io::OutputFile out(output);
     if (method == "analytic") {
       plan::write_trajectory_csv(analytic, dt, out);
     } else {
+      if (steps.phase != plan::StartPhase::Rest)
+        io::fail(steps.source, io::Json::json_pointer("/start/phase"), "--method preview needs a \"rest\" plan");
       plan::write_preview_trajectory_csv(steps, analytic, dt, out);
     }
     if (json_file) json_file->commit();

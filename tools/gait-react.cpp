@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
     if (axes != "x" && axes != "y" && axes != "x,y" && axes != "y,x") throw InputError("--axes: expected x, y or x,y");
     popt.max_deviation = max_dev;
 
-    const plan::Footsteps steps = plan::load_footsteps(input);
+    const plan::FootstepsDocument source = plan::load_footsteps_document(input);
+    const plan::Footsteps& steps = source.walk;
     io::Json doc;
     std::unique_ptr<io::OutputFile> traj;
     if (!trajectory.empty()) traj = std::make_unique<io::OutputFile>(trajectory);
@@ -95,11 +96,13 @@ int main(int argc, char** argv) {
       if (steps.phase != plan::StartPhase::Rest)
         io::fail(steps.source, io::Json::json_pointer("/start/phase"), "--change needs a \"rest\" walk");
       const plan::Plan current = plan::plan_analytic(steps);
-      const plan::Footsteps changed = react::apply_change(steps, react::parse_step_change(change));
+      const plan::Footsteps changed =
+          io::for_flag("--change", [&] { return react::apply_change(steps, react::parse_step_change(change)); });
       const plan::PlanState now = current.at(at);
       const plan::ComState x_at{Eigen::Vector2d(now.axis[0].x, now.axis[0].v), Eigen::Vector2d(now.axis[1].x, now.axis[1].v)};
-      const plan::Plan replanned = react::replan_from(changed, steps, current, at, x_at);  // validates --at too
-      doc = plan::footsteps_to_json(changed);
+      const plan::Plan replanned =  // validates --at too
+          io::for_flag("--at", [&] { return react::replan_from(changed, steps, current, at, x_at); });
+      doc = plan::footsteps_to_json(changed, source.extra);
       if (traj) {
         if (method == "analytic")
           plan::write_trajectory_csv(react::splice(current, at, replanned), dt, *traj);
@@ -119,17 +122,25 @@ int main(int argc, char** argv) {
       if (push.mass) ropt.mass = *push.mass;
       else if (rob) ropt.mass = rob->mass;
       else throw InputError(io::source_name(push_file) + ": /: no \"mass\" and no --robot: the total mass is needed by (26)-(27)");
-      if (push.support) ropt.support = *push.support;
-      else if (rob) ropt.support = react::support_about_zmp(*rob, steps, current, at);
-      else throw InputError(io::source_name(push_file) + ": /: no \"support\" and no --robot: the support bounds are needed by (28)");
-      const react::PushReaction r = react::react_to_push(steps, current, at, push, ropt);
-      doc = plan::footsteps_to_json(r.walk);
+      if (push.support) {
+        ropt.support = *push.support;
+      } else if (rob) {
+        io::for_flag("--at", [&] { react::check_walking_at(current, at); });
+        ropt.support = io::for_flag("--robot", [&] { return react::support_about_zmp(*rob, steps, current, at); });
+      } else {
+        throw InputError(io::source_name(push_file) + ": /: no \"support\" and no --robot: the support bounds are needed by (28)");
+      }
+      const react::PushReaction r = io::for_flag("--at", [&] {  // --weights: the window's free steps
+        return io::for_flag<react::WeightsError>("--weights", [&] { return react::react_to_push(steps, current, at, push, ropt); });
+      });
+      doc = plan::footsteps_to_json(r.walk, source.extra);
       doc["reaction"] = react::push_reaction_to_json(r, steps);
       if (traj) plan::write_trajectory_csv(r.trajectory, dt, *traj);
     } else {  // Sec. IV: the QP for the current state
       if (!std::isnan(at)) throw InputError("--at needs --change or --push");
-      const react::Placement pl = react::place_footsteps(steps, popt);
-      doc = plan::footsteps_to_json(pl.result);
+      const react::Placement pl =
+          io::for_flag<react::WeightsError>("--weights", [&] { return react::place_footsteps(steps, popt); });
+      doc = plan::footsteps_to_json(pl.result, source.extra);
       doc["reaction"] = react::placement_to_json(pl, steps);
       if (traj) plan::write_trajectory_csv(plan::plan_analytic(pl.result), dt, *traj);
     }

@@ -2,7 +2,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <stdexcept>
+
+#include "gaitkit/io/error.h"
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace gaitkit::control {
@@ -10,13 +11,13 @@ namespace gaitkit::control {
 // (9), ERRATA E1.
 FeedbackGains gains_for_poles(const Poles& p, double w) {
   for (const auto& z : p)
-    if (!(z.real() < 0)) throw std::invalid_argument("feedback poles must have negative real parts");
+    if (!(z.real() < 0)) throw InputError("feedback poles must have negative real parts");
   const std::complex<double> s1 = p[0] + p[1] + p[2];
   const std::complex<double> s2 = p[0] * p[1] + p[1] * p[2] + p[0] * p[2];
   const std::complex<double> s3 = p[0] * p[1] * p[2];
   const double tol = 1e-9 * (1 + std::abs(s1) + std::abs(s2) + std::abs(s3));
   if (std::abs(s1.imag()) > tol || std::abs(s2.imag()) > tol || std::abs(s3.imag()) > tol)
-    throw std::invalid_argument("complex feedback poles must come as a conjugate pair");
+    throw InputError("complex feedback poles must come as a conjugate pair");
   const double w2 = w * w;
   FeedbackGains k;
   k.k1 = -s1.real() - s3.real() / w2;

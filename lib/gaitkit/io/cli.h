@@ -17,14 +17,18 @@ inline constexpr int kExitNumerical = 3;
 int run_tool(const char* tool_name, const std::function<int()>& body);
 
 /// Runs f() on a value that came from the command-line flag `flag`; an InputError it
-/// throws (worded in the library's domain terms) is thrown again as "FLAG: message", so
-/// that the user learns which flag to change. Returns what f returns.
-template <class F>
+/// throws (worded in the library's domain terms) is thrown again as the FlagError
+/// "FLAG: message", so that the user learns which flag to change. Returns what f returns.
+/// `Error` narrows what is attributed to the flag when f uses several values (e.g.
+/// react::WeightsError); a FlagError from an inner for_flag passes through unchanged.
+template <class Error = InputError, class F>
 auto for_flag(const std::string& flag, F&& f) -> std::invoke_result_t<F> {
   try {
     return f();
-  } catch (const InputError& e) {
-    throw InputError(flag + ": " + e.what());
+  } catch (const FlagError&) {
+    throw;
+  } catch (const Error& e) {
+    throw FlagError(flag + ": " + e.what());
   }
 }
 

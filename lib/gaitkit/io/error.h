@@ -12,6 +12,10 @@
 //                        (`| head`)
 //   anything else        a bug in gaitkit                                 1    "<tool>: internal error: <msg>"
 //
+// InputError has two kinds, both exit 2: FlagError, an InputError already attributed to a
+// command-line flag by io::for_flag, and react::WeightsError, the placement weights a
+// caller passed (PlacementOptions::weights), so that a tool can name its flag for them.
+//
 // Messages of the library speak of the domain ("t = 20 s is outside the walk [0, 8.5)",
 // "plan.json: /steps/3/yaw: expected number"), never of command-line flags, which the
 // library does not have: a tool that passes a flag's value adds the flag's name when it
@@ -26,6 +30,12 @@ namespace gaitkit {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// An InputError attributed to a command-line flag: "FLAG: message" (io::for_flag).
+class FlagError : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 /// A numerical failure of a well-formed problem: the message says which.

@@ -43,12 +43,31 @@ std::optional<double> positive_opt(const io::Node& parent, const char* key) {
   return v;
 }
 
+// The source document without the fields Footsteps holds (FootstepsDocument::extra).
+io::Json uninterpreted(const io::Json& root) {
+  io::Json extra = root;
+  for (const char* key : {"schema", "gravity", "com_height", "com_z", "timing", "zmp_offset", "start"}) extra.erase(key);
+  for (io::Json& step : extra["steps"])
+    for (const char* key : {"side", "position", "yaw", "single_support", "double_support", "bounds"}) step.erase(key);
+  return extra;
+}
+
+// Whether "qp": {"weights"} of a document are `w` (then it is kept as written).
+bool has_weights(const io::Json& j, const std::vector<double>& w) {
+  const auto qp = j.find("qp");
+  if (qp == j.end() || !qp->is_object()) return false;
+  const auto jw = qp->find("weights");
+  if (jw == qp->end() || !jw->is_array() || jw->size() != w.size()) return false;
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (!(*jw)[i].is_number() || (*jw)[i].get<double>() != w[i]) return false;
+  return true;
+}
+
 }  // namespace
 
 Footsteps footsteps_from_document(const io::Document& doc) {
   const io::Node root(doc);
   Footsteps f;
-  f.document = doc.root;
   f.source = doc.source;
   f.gravity = root.number_or("gravity", 9.81);
   if (!(f.gravity > 0)) root["gravity"].fail("expected a positive number");
@@ -110,6 +129,12 @@ Footsteps footsteps_from_document(const io::Document& doc) {
     f.steps.push_back(st);
   }
 
+  if (root.has("qp") && root["qp"].has("weights")) {
+    const io::Node w = root["qp"]["weights"];
+    f.qp_weights.emplace();
+    for (std::size_t i = 0; i < w.size(); ++i) f.qp_weights->push_back(w[i].number());
+  }
+
   if (f.steps.size() < min_steps(f.phase))
     steps.fail(std::string("a \"") + to_string(f.phase) + "\" plan needs at least " +
                std::to_string(min_steps(f.phase)) + " steps, got " + std::to_string(f.steps.size()));
@@ -121,12 +146,20 @@ Footsteps footsteps_from_document(const io::Document& doc) {
   return f;
 }
 
+FootstepsDocument footsteps_document(const io::Document& doc) {
+  return {footsteps_from_document(doc), uninterpreted(doc.root)};
+}
+
 Footsteps load_footsteps(const std::string& path) {
   return footsteps_from_document(io::load_document(path, "footsteps"));
 }
 
-io::Json footsteps_to_json(const Footsteps& f) {
-  io::Json j = f.document.is_object() ? f.document : io::Json::object();
+FootstepsDocument load_footsteps_document(const std::string& path) {
+  return footsteps_document(io::load_document(path, "footsteps"));
+}
+
+io::Json footsteps_to_json(const Footsteps& f, const io::Json& extra) {
+  io::Json j = extra.is_object() ? extra : io::Json::object();
   j["schema"] = "gaitkit.footsteps/1";
   j["gravity"] = f.gravity;
   if (f.com_height) {
@@ -168,6 +201,11 @@ io::Json footsteps_to_json(const Footsteps& f) {
     steps.push_back(js);
   }
   j["steps"] = steps;
+  if (f.qp_weights) {
+    if (!has_weights(j, *f.qp_weights)) j["qp"]["weights"] = *f.qp_weights;
+  } else if (j.contains("qp") && j["qp"].is_object()) {
+    j["qp"].erase("weights");
+  }
   return j;
 }
 

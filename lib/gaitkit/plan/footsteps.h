@@ -2,6 +2,11 @@
 // The footstep document gaitkit.footsteps/1 (schemas/footsteps.schema.json): plain data
 // shared by every tool. Parsing validates against the schema, then semantically
 // (durations, heights, step counts), naming the offending JSON path on error.
+//
+// Footsteps holds what gaitkit interprets. What it does not (unknown top-level blocks such
+// as "reaction" or a user's own, unknown keys of a step, the "qp" block as written) is kept
+// by FootstepsDocument for a tool that writes the document back (gait-react -o, gait-plan
+// --json), so that those blocks round-trip.
 #include <Eigen/Core>
 #include <array>
 #include <optional>
@@ -49,16 +54,33 @@ struct Footsteps {
   std::optional<std::array<AxisCom, 2>> start_com;  ///< per axis x, y at t = 0
   std::optional<Eigen::Vector2d> start_zmp;
   std::vector<Step> steps;
-  io::Json document;  ///< the source document (unknown blocks such as "qp" round-trip)
+  /// "qp": {"weights"}: the diagonal of Q of the foot-placement QP, one per free step
+  /// (react/placement.h); absent: not given. The count is checked by the placement.
+  std::optional<std::vector<double>> qp_weights;
   std::string source = "<footsteps>";  ///< for error messages
+};
+
+/// A footstep document as read: the walk and the blocks gaitkit does not interpret.
+struct FootstepsDocument {
+  Footsteps walk;
+  /// The source document without the fields `walk` holds: an object with the unknown
+  /// top-level blocks, "qp" as written (its "weights" are also in walk.qp_weights) and
+  /// "steps": one object per source step with its unknown keys. Only footsteps_to_json
+  /// reads it.
+  io::Json extra = io::Json::object();
 };
 
 /// Parses and validates a gaitkit.footsteps/1 document (InputError on any problem).
 Footsteps footsteps_from_document(const io::Document& doc);
+/// Same, keeping the blocks that round-trip.
+FootstepsDocument footsteps_document(const io::Document& doc);
 /// Reads FILE or "-".
 Footsteps load_footsteps(const std::string& path);
-/// The document with steps, start and timing as in `f` (other blocks kept).
-io::Json footsteps_to_json(const Footsteps& f);
+FootstepsDocument load_footsteps_document(const std::string& path);
+/// The document of `f`, over the blocks `extra` carries (FootstepsDocument::extra; step
+/// i's unknown keys go to step i). Fields of `f` win; "qp" of `extra` is kept as written
+/// where its weights are those of f.qp_weights.
+io::Json footsteps_to_json(const Footsteps& f, const io::Json& extra = io::Json::object());
 
 /// Rotation about z by yaw (R_f of (15)-(16)).
 Eigen::Matrix3d yaw_rotation(double yaw);

@@ -12,7 +12,7 @@ namespace {
 const char* kAxis[2] = {"x", "y"};
 }
 
-io::Json plan_to_json(const Plan& plan, const Footsteps* footsteps) {
+io::Json plan_to_json(const Plan& plan, const Footsteps* footsteps, const io::Json& footsteps_extra) {
   io::Json segs = io::Json::array();
   for (const Segment& s : plan.segments()) {
     io::Json js = {{"t_start", s.t_start},
@@ -38,7 +38,7 @@ io::Json plan_to_json(const Plan& plan, const Footsteps* footsteps) {
                 {"segments", segs},
                 {"terminal",
                  {{"x", {term.axis[0].x, term.axis[0].v}}, {"y", {term.axis[1].x, term.axis[1].v}}}}};
-  if (footsteps) j["footsteps"] = footsteps_to_json(*footsteps);
+  if (footsteps) j["footsteps"] = footsteps_to_json(*footsteps, footsteps_extra);
   return j;
 }
 

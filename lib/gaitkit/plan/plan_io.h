@@ -16,8 +16,9 @@ inline constexpr const char* kTrajectoryHeader =
 
 /// gaitkit.plan/1: per segment t_start, duration, phase, step, height, omega, ZMP
 /// polynomial coefficients, V, W and the COG state at its start per axis, and the
-/// terminal COG state. `footsteps` (may be null) is embedded for downstream tools.
-io::Json plan_to_json(const Plan& plan, const Footsteps* footsteps);
+/// terminal COG state. `footsteps` (may be null) is embedded for downstream tools, over
+/// the blocks its document carries (`footsteps_extra`, FootstepsDocument::extra).
+io::Json plan_to_json(const Plan& plan, const Footsteps* footsteps, const io::Json& footsteps_extra = io::Json::object());
 
 /// Reads a gaitkit.plan/1 document back into a Plan (validated; InputError on problems).
 Plan plan_from_document(const io::Document& doc);

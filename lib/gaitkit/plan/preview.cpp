@@ -216,7 +216,7 @@ struct Grid {
 
 Grid time_grid(double span, double dt) {
   constexpr double kGridTol = 1e-9;  // as Sampler: relative tolerance for "on the grid"
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("--dt: expected a positive sampling period");
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("expected a positive sampling period");
   const double ratio = span / dt, r = std::round(ratio);
   Grid g;
   if (std::abs(ratio - r) <= kGridTol * std::max(1.0, ratio)) {
@@ -261,7 +261,7 @@ std::array<std::vector<double>, 2> reference_zmp_samples(const Footsteps& f, dou
 
 void write_preview_trajectory_csv(const Footsteps& f, const Plan& analytic, double dt, io::OutputFile& out) {
   if (f.phase != StartPhase::Rest)
-    io::fail(f.source, io::Json::json_pointer("/start/phase"), "--method preview needs a \"rest\" plan");
+    io::fail(f.source, io::Json::json_pointer("/start/phase"), "preview control needs a \"rest\" plan");
   if (analytic.segments().empty()) throw InputError(f.source + ": /steps: the plan has no segments");
 
   PreviewParams prm;

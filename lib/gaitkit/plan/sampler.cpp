@@ -11,7 +11,7 @@ constexpr double kGridTol = 1e-9;  // relative tolerance deciding that T is on t
 }
 
 Sampler::Sampler(const Plan& plan, double dt) : plan_(plan), dt_(dt), t0_(plan.t_begin()) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("--dt: expected a positive sampling period");
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("expected a positive sampling period");
   const double span = plan.t_end() - t0_;
   const double ratio = span / dt;
   const double r = std::round(ratio);

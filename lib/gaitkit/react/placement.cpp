@@ -36,24 +36,27 @@ void boundary_owners(const std::vector<plan::SegmentSpec>& segs, std::vector<int
   }
 }
 
-// The weights (diagonal of Q): --weights, else "qp": {"weights"} of the document, else 1.
-void placement_weights(const plan::Footsteps& f, const PlacementOptions& opt, int n, std::vector<double>& w) {
-  w.assign(opt.weights.begin(), opt.weights.end());
-  if (w.empty() && f.document.is_object()) {
-    const auto qp = f.document.find("qp");
-    if (qp != f.document.end() && qp->is_object() && qp->contains("weights")) {
-      for (const auto& v : (*qp)["weights"]) w.push_back(v.get<double>());
-      if (int(w.size()) != n)
-        io::fail(f.source, io::Json::json_pointer("/qp/weights"),
-                 "expected " + std::to_string(n) + " weights (one per free step), got " + std::to_string(w.size()));
-    }
-  }
-  if (w.empty()) w.assign(std::size_t(n), 1.0);
+// The weights (diagonal of Q): opt.weights, else "qp": {"weights"} of the walk, else 1.
+// What is wrong with the weights `w` of n free steps (empty: nothing).
+std::string weights_problem(const std::vector<double>& w, int n) {
   if (int(w.size()) != n)
-    throw InputError("--weights: expected " + std::to_string(n) + " weights (one per free step), got " +
-                     std::to_string(w.size()));
+    return "expected " + std::to_string(n) + " weights (one per free step), got " + std::to_string(w.size());
   for (double v : w)
-    if (!(v > 0) || !std::isfinite(v)) throw InputError("--weights: weights must be positive numbers");
+    if (!(v > 0) || !std::isfinite(v)) return "weights must be positive numbers";
+  return {};
+}
+
+void placement_weights(const plan::Footsteps& f, const PlacementOptions& opt, int n, std::vector<double>& w) {
+  if (!opt.weights.empty()) {
+    if (const std::string why = weights_problem(opt.weights, n); !why.empty()) throw WeightsError(why);
+    w.assign(opt.weights.begin(), opt.weights.end());
+  } else if (f.qp_weights) {
+    if (const std::string why = weights_problem(*f.qp_weights, n); !why.empty())
+      throw InputError(f.source + ": /qp/weights: " + why);
+    w.assign(f.qp_weights->begin(), f.qp_weights->end());
+  } else {
+    w.assign(std::size_t(n), 1.0);
+  }
 }
 
 // Bounds of the free steps on axis a (--max-deviation and per-step "bounds"); false when none.
@@ -79,21 +82,6 @@ bool placement_bounds(const plan::Footsteps& f, const PlacementOptions& opt, con
       throw NumericalError("infeasible bounds on step " + std::to_string(free[std::size_t(i)]) + ": empty interval");
   }
   return true;
-}
-
-// Everything of a Footsteps but its source document.
-void copy_without_document(const plan::Footsteps& from, plan::Footsteps& to) {
-  to.gravity = from.gravity;
-  to.com_height = from.com_height;
-  to.com_z = from.com_z;
-  to.timing = from.timing;
-  to.zmp_ini = from.zmp_ini;
-  to.zmp_end = from.zmp_end;
-  to.phase = from.phase;
-  to.start_com = from.start_com;
-  to.start_zmp = from.start_zmp;
-  to.steps = from.steps;
-  to.source = from.source;
 }
 
 }  // namespace
@@ -142,10 +130,7 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     column_[std::size_t(first + i)] = i;
   }
   out.terminal = opt.terminal;
-  if (opt.carry_document)
-    out.result = f;
-  else
-    copy_without_document(f, out.result);
+  out.result = f;
 
   const std::size_t nb = segs_.size() + 1;  // boundaries
   // the column of M of the free foot owning boundary b (-1: a fixed boundary)

@@ -30,14 +30,17 @@ const char* to_string(Terminal t);
 
 struct PlacementOptions {
   Terminal terminal = Terminal::Foot;
-  std::vector<double> weights;        ///< diagonal of Q, one per free step (empty: qp.weights or 1)
+  std::vector<double> weights;        ///< diagonal of Q, one per free step (empty: walk.qp_weights or 1)
   std::array<bool, 2> axes{true, true};  ///< which of x, y are re-planned (z never changes)
   std::optional<double> max_deviation;   ///< |x_f - x_ref| <= d on every free step and axis
   bool use_document_bounds = true;       ///< per-step "bounds" of the document
-  /// Copy the source document (unknown blocks such as "qp") into Placement::result; a
-  /// re-planning loop that writes no document turns this off (result.document is then left
-  /// as it was: null in a fresh Placement).
-  bool carry_document = true;
+};
+
+/// The InputError of PlacementOptions::weights that do not fit the free steps (count, or a
+/// weight that is not a positive number): a tool reports it under its flag (io::for_flag).
+class WeightsError : public InputError {
+ public:
+  using InputError::InputError;
 };
 
 struct AxisPlacement {
@@ -58,14 +61,14 @@ struct Placement {
 /// The indices of the free steps of a single/double document (ERRATA E6).
 std::vector<int> free_steps(const plan::Footsteps& f);
 
-/// Builds and solves the QP per axis. InputError for a rest document, wrong weight
-/// count or non-positive weights; NumericalError for fewer than two free steps, a
+/// Builds and solves the QP per axis. InputError for a rest document or wrong qp_weights,
+/// WeightsError for wrong opt.weights (count, non-positive); NumericalError for fewer than two free steps, a
 /// singular system or infeasible bounds.
 Placement place_footsteps(const plan::Footsteps& f, const PlacementOptions& opt);
 
 /// place_footsteps for a re-planning loop: the workspace (layout, chain (14)) and the
 /// output are reused, so that a re-plan of the same shape as the previous one performs no
-/// heap allocation (unbounded QP, carry_document off; the bounded solver still allocates).
+/// heap allocation (unbounded QP; the bounded solver still allocates).
 class Replanner {
  public:
   /// Same contract and result as place_footsteps(f, opt), written into `out`.

@@ -9,7 +9,7 @@ namespace gaitkit::react {
 void write_preview_modification_csv(const plan::Footsteps& walk, const plan::Footsteps& changed, double t, double dt,
                                     io::OutputFile& out) {
   if (walk.phase != plan::StartPhase::Rest)
-    io::fail(walk.source, io::Json::json_pointer("/start/phase"), "--method preview needs a \"rest\" plan");
+    io::fail(walk.source, io::Json::json_pointer("/start/phase"), "preview control needs a \"rest\" plan");
   const plan::Plan analytic = plan::plan_analytic(changed);
   plan::PreviewParams params;
   params.dt = dt;

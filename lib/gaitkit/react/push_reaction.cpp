@@ -14,12 +14,6 @@ namespace {
 
 Eigen::Vector3d vec3(const io::Node& n) { return {n[0].number(), n[1].number(), n[2].number()}; }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 }  // namespace
 
 EstimatedPush estimated_push_from_document(const io::Document& doc, double t) {
@@ -71,12 +65,17 @@ EstimatedPush estimated_push_from_document(const io::Document& doc, double t) {
   return p;
 }
 
+void check_walking_at(const plan::Plan& plan, double t) {
+  check_inside_walk(plan, t);
+  if (plan.segments()[plan.segment_at(t)].spec.phase == plan::Phase::Rest)
+    throw InputError("t = " + format_time(t) + " s is in a rest segment; a reactive step needs a walking phase");
+}
+
 plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
                            int n_free, std::vector<int>* window_steps) {
+  check_walking_at(plan, t);
   const std::size_t j = plan.segment_at(t);
   const plan::Segment& seg = plan.segments()[j];
-  if (seg.spec.phase == plan::Phase::Rest)
-    throw InputError("--at " + fmt(t) + ": the robot is in a rest segment; a reactive step needs a walking phase");
   const int k = seg.spec.step;
   const bool single = seg.spec.phase == plan::Phase::SS;
   const int first = single ? k : k - 1;
@@ -91,9 +90,8 @@ plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, 
   w.start_zmp = Eigen::Vector2d(now.axis[0].p, now.axis[1].p);
   w.com_z.clear();
   w.com_height = seg.spec.height;  // the window uses the current segment's LIPM height
-  // No source document: the walk's other blocks (e.g. its "qp" weights, one per free step
-  // of the walk) do not apply to the window.
-  w.document = nullptr;
+  // The walk's "qp" weights (one per free step of the walk) do not apply to the window.
+  w.qp_weights.reset();
   if (window_steps) {
     window_steps->clear();
     for (int i = first; i <= last; ++i) window_steps->push_back(i);
@@ -133,7 +131,6 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
   if (r.stepped) {
     // Axes whose disturbance stays within the bounds go entirely to the feedback.
     PlacementOptions popt = opt.placement;
-    popt.carry_document = false;
     for (int a = 0; a < 2; ++a) popt.axes[a] = popt.axes[a] && moves[a];
     PlacementOptions unbounded = popt;
     unbounded.max_deviation.reset();
@@ -173,7 +170,6 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
       last_delta = r.deltas[r.window_steps[i]];
     }
     for (int s = r.window_steps[nw - 1] + 1; s < int(walk.steps.size()); ++s) r.deltas[s] = last_delta;
-    // (r.walk.document stays the walk's: footsteps_to_json writes the steps from r.walk.steps)
     for (std::size_t s = 0; s < walk.steps.size(); ++s) r.walk.steps[s].position.head<2>() += r.deltas[s];
     r.placement = moved;
     r.window = win;
@@ -183,8 +179,7 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
                            const PushReactionOptions& opt) {
-  if (!(t >= plan.t_begin() && t < plan.t_end()))
-    throw InputError("--at " + fmt(t) + ": outside the walk [" + fmt(plan.t_begin()) + ", " + fmt(plan.t_end()) + ")");
+  check_inside_walk(plan, t);
   const plan::PlanState ideal = plan.at(t);
   const plan::Segment& seg = plan.segments()[ideal.segment];
   const Eigen::Vector3d zmp(ideal.axis[0].p, ideal.axis[1].p, seg.spec.zmp_start.z());
@@ -204,10 +199,9 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot, const plan::Footsteps& walk,
                                                        const plan::Plan& plan, double t) {
+  check_walking_at(plan, t);
   const plan::PlanState now = plan.at(t);
   const plan::Segment& seg = plan.segments()[now.segment];
-  if (seg.spec.phase == plan::Phase::Rest)
-    throw InputError("--at " + fmt(t) + ": the robot is in a rest segment; a reactive step needs a walking phase");
   std::vector<int> feet{seg.spec.step};
   if (seg.spec.phase == plan::Phase::DS) feet.push_back(seg.spec.step - 1);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
@@ -226,7 +220,7 @@ std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot
   for (int a = 0; a < 2; ++a) {
     b[a] = {lo(a) - now.axis[a].p, hi(a) - now.axis[a].p};
     if (!(b[a][0] <= 0 && b[a][1] >= 0))
-      throw InputError("--robot: the ideal ZMP at t is outside the support polygon of the robot's soles");
+      throw InputError("the ideal ZMP at t = " + format_time(t) + " s is outside the support polygon of the robot's soles");
   }
   return b;
 }

@@ -60,6 +60,10 @@ struct PushReaction {
   plan::Plan trajectory;                ///< original before t, re-planned after
 };
 
+/// InputError unless a reactive step can start at t: inside the walk (check_inside_walk)
+/// and not in a rest segment ("t = 7 s is in a rest segment; ...").
+void check_walking_at(const plan::Plan& plan, double t);
+
 /// The window document of a rest walk at time t (single start in SS, double in DS).
 plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
                            int n_free, std::vector<int>* window_steps);
@@ -84,7 +88,8 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 /// The selector bounds (28) relative to the ideal ZMP at t from the robot's sole
 /// rectangles: the stance sole in SS, the axis-aligned box of both soles in DS (each sole
-/// rotated by its step's yaw), per axis [lower, upper]. InputError in a rest segment.
+/// rotated by its step's yaw), per axis [lower, upper]. InputError unless check_walking_at(t)
+/// holds or when the ideal ZMP at t is outside those soles.
 std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot, const plan::Footsteps& walk,
                                                        const plan::Plan& plan, double t);
 

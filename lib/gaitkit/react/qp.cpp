@@ -22,7 +22,7 @@ void check_shapes(const QpProblem& p) {
       (p.hi.size() && p.hi.size() != n))
     throw std::invalid_argument("QP: inconsistent dimensions");
   for (int i = 0; i < n; ++i)
-    if (!(p.q(i) > 0)) throw std::invalid_argument("QP: weights must be positive");
+    if (!(p.q(i) > 0)) throw InputError("QP: weights must be positive");
 }
 
 [[noreturn]] void throw_singular(const char* what) {

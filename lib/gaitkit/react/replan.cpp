@@ -12,18 +12,23 @@ namespace gaitkit::react {
 
 namespace {
 constexpr double kTimeTol = 1e-9;
+}  // namespace
 
-std::string fmt(double v) {
+std::string format_time(double t) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
+  std::snprintf(b, sizeof b, "%g", t);
   return b;
 }
-}  // namespace
+
+void check_inside_walk(const plan::Plan& plan, double t) {
+  if (!(t >= plan.t_begin() && t < plan.t_end()))
+    throw InputError("t = " + format_time(t) + " s is outside the walk [" + format_time(plan.t_begin()) + ", " +
+                     format_time(plan.t_end()) + ")");
+}
 
 plan::Plan replan_from(const plan::Footsteps& walk, const plan::Footsteps& previous, const plan::Plan& current, double t,
                        const plan::ComState& x_at) {
-  if (!(t >= current.t_begin() && t < current.t_end()))
-    throw InputError("--at " + fmt(t) + ": outside the walk [" + fmt(current.t_begin()) + ", " + fmt(current.t_end()) + ")");
+  check_inside_walk(current, t);
   std::vector<plan::SegmentSpec> specs = plan::layout(walk);
   const std::vector<plan::SegmentSpec> old = plan::layout(previous);
   if (specs.size() != old.size()) throw InputError(walk.source + ": the modified walk has a different segment layout");
@@ -37,13 +42,13 @@ plan::Plan replan_from(const plan::Footsteps& walk, const plan::Footsteps& previ
   // interval would be ill-conditioned).
   if (t0[j] + specs[j].duration - t < 1e-6 && j + 1 < specs.size()) ++j;
   if (j + 1 >= specs.size())
-    throw InputError("--at " + fmt(t) + ": in the final rest segment, nothing is left to re-plan");
+    throw InputError("t = " + format_time(t) + " s is in the final rest segment, nothing is left to re-plan");
   // Past ZMP points cannot change.
   for (std::size_t i = 0; i <= j; ++i) {
     const bool start_changed = (specs[i].zmp_start.head<2>() - old[i].zmp_start.head<2>()).norm() > 1e-12;
     const bool end_changed = i < j && (specs[i].zmp_end.head<2>() - old[i].zmp_end.head<2>()).norm() > 1e-12;
     if (start_changed || end_changed)
-      throw InputError("--at " + fmt(t) + ": the change moves a ZMP point of segment " + std::to_string(i) +
+      throw InputError("t = " + format_time(t) + " s: the change moves a ZMP point of segment " + std::to_string(i) +
                        ", which was already used before t (its step has landed)");
   }
   const plan::PlanState now = current.at(t);
@@ -87,7 +92,7 @@ StepChange parse_step_change(const std::string& text) {
   StepChange c;
   const auto colon = text.find(':');
   auto bad = [&](const std::string& why) -> InputError {
-    return InputError("--change '" + text + "': " + why + " (expected K:x=..,y=..[,z=..][,yaw=..])");
+    return InputError("step change '" + text + "': " + why + " (expected K:x=..,y=..[,z=..][,yaw=..])");
   };
   if (colon == std::string::npos) throw bad("missing ':'");
   const std::string idx = text.substr(0, colon);
@@ -119,7 +124,7 @@ StepChange parse_step_change(const std::string& text) {
 
 plan::Footsteps apply_change(const plan::Footsteps& walk, const StepChange& change) {
   if (change.step < 0 || change.step >= int(walk.steps.size()))
-    throw InputError("--change: step " + std::to_string(change.step) + " does not exist (the walk has " +
+    throw InputError("step " + std::to_string(change.step) + " does not exist (the walk has " +
                      std::to_string(walk.steps.size()) + " steps, 0.." + std::to_string(walk.steps.size() - 1) + ")");
   plan::Footsteps f = walk;
   plan::Step& s = f.steps[change.step];

@@ -17,9 +17,15 @@ namespace gaitkit::react {
 /// planned from; `current` may itself be a spliced plan) from COG state `x_at` at time t.
 /// The ZMP of the current segment starts from `current`'s ZMP value and velocity at t.
 /// InputError if t is outside the walk or in its final rest segment, or if `walk` moves a
-/// ZMP point of `previous` that was already used before t.
+/// ZMP point of `previous` that was already used before t (messages start "t = ... s").
 plan::Plan replan_from(const plan::Footsteps& walk, const plan::Footsteps& previous, const plan::Plan& current, double t,
                        const plan::ComState& x_at);
+
+/// InputError "t = 20 s is outside the walk [0, 8.5)" unless t_begin <= t < t_end.
+void check_inside_walk(const plan::Plan& plan, double t);
+
+/// The time as messages write it ("2.5").
+std::string format_time(double t);
 
 /// `before` up to t followed by `after` (which starts at t): COG position and velocity are
 /// continuous at t when `after` starts from `before`'s state there.
@@ -30,7 +36,7 @@ struct StepChange {
   int step = -1;
   std::optional<double> x, y, z, yaw;
 };
-/// Parses "K:x=0.55,y=0.1" (InputError naming --change on error).
+/// Parses "K:x=0.55,y=0.1" (InputError "step change 'TEXT': ..." on error).
 StepChange parse_step_change(const std::string& text);
 /// The walk with the change applied (InputError for an unknown step index).
 plan::Footsteps apply_change(const plan::Footsteps& walk, const StepChange& change);

@@ -79,7 +79,6 @@ SimResult simulate(const plan::Footsteps& walk0, const robot::Robot& robot, cons
   if (!(cfg.dt > 0)) throw InputError("--dt: expected a positive control period");
   if (!(robot.mass > 0)) throw InputError("robot: mass must be positive");
   plan::Footsteps walk = walk0;
-  walk.document = nullptr;  // the working copy is re-planned often: no JSON tree to copy along
   plan::Plan plan = plan::plan_analytic(walk);
   // dt must divide the phases (the controller switches contacts on ticks)
   for (const auto& s : plan.segments()) {
