@@ -117,6 +117,34 @@ TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
   }
 }
 
+TEST(GaitPlanCli, PreviewOfANonRestPlanNamesTheFlag) {
+  io::Json j = test::walk_json(4, "single");
+  j["start"]["com"] = {{"x", {0.0, 0.35}}, {"y", {0.02, 0.05}}};
+  test::TempDir tmp;
+  test::write_file(tmp / "s.json", j.dump());
+  const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " s.json --method preview -o out.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "s.json: /start/phase: --method preview needs a \"rest\" plan\n");
+  EXPECT_FALSE(fs::exists(tmp / "out.csv"));
+}
+
+// The plan document embeds the footsteps with the blocks gaitkit does not interpret.
+TEST(GaitPlanCli, PlanDocumentKeepsUnknownBlocks) {
+  io::Json j = test::walk_json(4, "rest");
+  j["qp"] = io::Json::parse(R"({"weights": [1, 2], "note": "x"})");
+  j["user"] = {{"id", 7}};
+  j["steps"][1]["label"] = "first";
+  test::TempDir tmp;
+  test::write_file(tmp / "w.json", j.dump());
+  const auto r = test::run(gait_plan() + " " + (tmp / "w.json").string() + " -o " + (tmp / "t.csv").string() + " --json " +
+                           (tmp / "p.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Json f = io::Json::parse(test::read_file(tmp / "p.json"))["footsteps"];
+  EXPECT_EQ(f["qp"].dump(), R"({"note":"x","weights":[1,2]})");
+  EXPECT_EQ(f["user"], j["user"]);
+  EXPECT_EQ(f["steps"][1]["label"], "first");
+}
+
 TEST(GaitPlanCli, UsageErrorsExit2) {
   EXPECT_EQ(test::run(gait_plan()).exit_code, 2);
   EXPECT_EQ(test::run(gait_plan() + " x.json --method magic").exit_code, 2);

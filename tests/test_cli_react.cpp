@@ -16,6 +16,14 @@ io::Json single_doc() {
   return j;
 }
 
+io::Json qp_doc(const std::vector<double>& weights) {
+  io::Json j = single_doc();
+  j["qp"] = {{"weights", weights}};
+  return j;
+}
+
+std::string push_file() { return (test::source_dir() / "data/pushes/estimated.json").string(); }
+
 struct Outcome {
   int code;
   std::string err;
@@ -46,6 +54,36 @@ TEST(GaitReactCli, QpModeWritesMovedStepsReactionAndTrajectory) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')), plan::kTrajectoryHeader);
 }
 
+// Blocks gaitkit does not interpret round-trip through every mode: a user's block, a
+// step's own key, "qp" as written (integers stay integers); the weights are those of "qp".
+TEST(GaitReactCli, UnknownBlocksAndQpWeightsRoundTrip) {
+  io::Json j = qp_doc({1, 2, 3, 4});
+  j["qp"]["weights"] = io::Json::parse("[1, 2, 3.5, 4]");
+  j["qp"]["note"] = "tuned";
+  j["user"] = {{"id", 7}};
+  j["steps"][2]["label"] = "left #1";
+  const auto o = [&](const std::string& args) {
+    test::TempDir tmp;
+    test::write_file(tmp / "w.json", j.dump());
+    const auto r = test::run(react_tool() + " " + (tmp / "w.json").string() + " " + args + " -o " + (tmp / "o.json").string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return io::Json::parse(test::read_file(tmp / "o.json"));
+  };
+  const io::Json qp = o(""), cli = o("--weights 1,2,3.5,4"), other = o("--weights 1,1,1,1");
+  EXPECT_EQ(qp["qp"].dump(), R"({"note":"tuned","weights":[1,2,3.5,4]})");
+  EXPECT_EQ(qp["user"], j["user"]);
+  EXPECT_EQ(qp["steps"][2]["label"], "left #1");
+  EXPECT_EQ(qp["steps"], cli["steps"]);  // the document's weights are those of --weights
+  EXPECT_NE(qp["steps"], other["steps"]);
+  // written without the source's blocks (gait-sim's log sidecar): the weights still
+  const plan::Footsteps f = test::footsteps(j);
+  ASSERT_TRUE(f.qp_weights);
+  EXPECT_EQ(*f.qp_weights, (std::vector<double>{1, 2, 3.5, 4}));
+  const io::Json bare = plan::footsteps_to_json(f);
+  EXPECT_EQ(bare["qp"], (io::Json{{"weights", {1.0, 2.0, 3.5, 4.0}}}));
+  EXPECT_FALSE(bare.contains("user"));
+}
+
 TEST(GaitReactCli, ImmediateModificationBothMethods) {
   for (const char* method : {"analytic", "preview"}) {
     const auto o = run_in(test::walk_json(8, "rest").dump(), std::string("--at 2.5 --change 4:x=0.65,y=0.12 --method ") + method);
@@ -63,20 +101,32 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
   const std::vector<Case> cases = {
       {R"({"schema":"gaitkit.plan/1"})", "", 2, "walk.json: /schema: expected \"gaitkit.footsteps/1\", got \"gaitkit.plan/1\""},
       {rest, "--at 2.5 --change 12:x=0.5", 2, "--change: step 12 does not exist (the walk has 8 steps, 0..7)"},
-      {rest, "--at 2.5 --change 4:q=0.5", 2, "--change '4:q=0.5': unknown key 'q'"},
-      {rest, "--at 99 --change 4:x=0.5", 2, "--at 99: outside the walk [0, 6.9)"},
-      {rest, "--at 4.0 --change 2:x=0.5", 2, "--at 4: the change moves a ZMP point of segment"},
-      {rest, "", 2, "walk.json: /start/phase: foot placement needs a \"single\" or \"double\" start"},
-      {test::walk_json(2, "single").dump(), "", 3, "gait-react: numerical failure: foot-placement QP needs at least two free steps, got 1"},
-      {single_doc().dump(), "--weights 1,-2,1,1", 2, "--weights: weights must be positive"},
+      {rest, "--at 2.5 --change 4:q=0.5", 2,
+       "--change: step change '4:q=0.5': unknown key 'q' (expected K:x=..,y=..[,z=..][,yaw=..])"},
+      {rest, "--at 99 --change 4:x=0.5", 2, "--at: t = 99 s is outside the walk [0, 6.9)"},
+      {rest, "--at 4.0 --change 2:x=0.5", 2,
+       "--at: t = 4 s: the change moves a ZMP point of segment 3, which was already used before t (its step has landed)"},
+      {rest, "--at 6.5 --change 6:x=0.5", 2, "--at: t = 6.5 s is in the final rest segment, nothing is left to re-plan"},
+      {rest, "--at 99 --push " + push_file(), 2, "--at: t = 99 s is outside the walk [0, 6.9)"},
+      {rest, "--at 0.5 --push " + push_file(), 2, "--at: t = 0.5 s is in a rest segment; a reactive step needs a walking phase"},
+      {rest, "--at 2.3 --push " + push_file() + " --weights 1,2", 2, "--weights: expected 3 weights (one per free step), got 2"},
+      {rest, "", 2,
+       "walk.json: /start/phase: foot placement needs a \"single\" or \"double\" start (the current state), got \"rest\""},
+      {test::walk_json(2, "single").dump(), "", 3,
+       "gait-react: numerical failure: foot-placement QP needs at least two free steps, got 1 (with one, M Q^-1 M^T is "
+       "singular: ERRATA E7)"},
+      {single_doc().dump(), "--weights 1,-2,1,1", 2, "--weights: weights must be positive, got -2.000000"},
       {single_doc().dump(), "--weights 1,2", 2, "--weights: expected 4 weights (one per free step), got 2"},
-      {single_doc().dump(), "--max-deviation 0.00001", 3, "gait-react: numerical failure: infeasible bounds"},
+      {single_doc().dump(), "--weights 1,x,1,1", 2, "--weights: 'x' is not a number"},
+      {qp_doc({1, 2}).dump(), "", 2, "walk.json: /qp/weights: expected 4 weights (one per free step), got 2"},
+      {single_doc().dump(), "--max-deviation 0.00001", 3,
+       "gait-react: numerical failure: infeasible bounds on step 1: empty interval"},
       {rest, "--at 2.5 --push missing.json", 2, "missing.json: cannot open file"},
   };
   for (const auto& c : cases) {
     const auto o = run_in(c.doc, c.args);
     EXPECT_EQ(o.code, c.code) << c.args << ": " << o.err;
-    EXPECT_EQ(o.err.rfind(c.message, 0), 0u) << c.args << ": got '" << o.err << "'";
+    EXPECT_EQ(o.err, c.message + "\n") << c.args;
     EXPECT_FALSE(o.left_output) << c.args;
   }
 }

@@ -43,8 +43,9 @@ TEST(FeedbackE1, ComplexPairGivesRealGains) {
   EXPECT_NEAR(got[0].real(), -w, 1e-9);
   EXPECT_NEAR(got[1].real(), -3, 1e-9);
   EXPECT_NEAR(std::abs(got[1].imag()), 1.5, 1e-9);
-  EXPECT_THROW(gains_for_poles(Poles{std::complex<double>(-3, 1), -1.0, -2.0}, w), std::invalid_argument);
-  EXPECT_THROW(gains_for_poles(0.5, -1, -2, w), std::invalid_argument);
+  // bad poles are bad input (exit 2 from a tool), not an internal error
+  EXPECT_THROW(gains_for_poles(Poles{std::complex<double>(-3, 1), -1.0, -2.0}, w), gaitkit::InputError);
+  EXPECT_THROW(gains_for_poles(0.5, -1, -2, w), gaitkit::InputError);
 }
 
 // ERRATA E2: poles {-1e-8, -w, -1e8} make the ZMP the constant x0 + v0/w (10).

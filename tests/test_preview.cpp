@@ -384,6 +384,6 @@ TEST(PreviewTrajectory, NeedsARestPlan) {
     gp::write_preview_trajectory_csv(f, plan, 0.005, out);
     FAIL() << "expected InputError";
   } catch (const gaitkit::InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "test.json: /start/phase: --method preview needs a \"rest\" plan");
+    EXPECT_EQ(std::string(e.what()), "test.json: /start/phase: preview control needs a \"rest\" plan");
   }
 }

@@ -658,10 +658,10 @@ TEST_F(RobotErrors, ZeroMass) {
 
 TEST_F(RobotErrors, BadSoleArguments) {
   expect_error("describe " + urdf() + " --sole r_foot:0,0:0.2x0.1 --sole l_foot:0,0,-0.1:0.2x0.1",
-               "--sole 'r_foot:0,0:0.2x0.1': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH (x,y,z: three numbers "
+               "--sole: sole 'r_foot:0,0:0.2x0.1': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH (x,y,z: three numbers "
                "separated by commas)");
   expect_error("describe " + urdf() + " --sole r_foot:0,0,-0.1:0.2 --sole l_foot:0,0,-0.1:0.2x0.1",
-               "--sole 'r_foot:0,0,-0.1:0.2': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH (size: LENGTHxWIDTH, "
+               "--sole: sole 'r_foot:0,0,-0.1:0.2': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH (size: LENGTHxWIDTH, "
                "e.g. 0.24x0.14)");
   const std::string rsdf = (tmp / "tri.rsdf").string();
   write_file(rsdf, R"(<robot><planar_surface name="T" link="r_foot">

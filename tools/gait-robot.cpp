@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     const robot::Model model = robot::load_urdf(urdf);
     robot::DescribeOptions opt;
     if (!posture_file.empty()) opt.posture = robot::load_posture(posture_file);
-    for (const auto& s : soles) opt.soles.push_back(robot::parse_sole_spec(s));
+    for (const auto& s : soles) opt.soles.push_back(io::for_flag("--sole", [&] { return robot::parse_sole_spec(s); }));
     for (const auto& f : sole_files) opt.soles.push_back(robot::load_sole_file(f));
     opt.foot_links = feet;
     opt.ft_links = ft;

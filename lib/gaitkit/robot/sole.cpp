@@ -51,7 +51,7 @@ std::optional<std::vector<double>> numbers(const char* text, std::size_t n) {
 }  // namespace
 
 SoleSpec parse_sole_spec(const std::string& text) {
-  const std::string usage = "--sole '" + text + "': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH";
+  const std::string usage = "sole '" + text + "': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH";
   const auto fields = split(text, ':');
   if (fields.size() != 3 && fields.size() != 4) throw InputError(usage);
   SoleSpec s;

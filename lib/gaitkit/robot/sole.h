@@ -28,7 +28,7 @@ struct SoleSpec {
 };
 
 /// Parses "LINK:x,y,z:LxW" or "LINK:x,y,z:roll,pitch,yaw:LxW". InputError
-/// "--sole 'TEXT': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH" and the like.
+/// "sole 'TEXT': expected LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH" and the like.
 SoleSpec parse_sole_spec(const std::string& text);
 
 /// The first <planar_surface> of an rsdf file (the JVRC-1 description ships one per foot;
