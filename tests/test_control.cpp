@@ -8,6 +8,7 @@
 #include "gaitkit/control/disturbance.h"
 #include "gaitkit/control/estimator.h"
 #include "gaitkit/control/feedback.h"
+#include "gaitkit/io/error.h"
 
 using namespace gaitkit::control;
 

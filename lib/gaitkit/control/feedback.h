@@ -21,7 +21,8 @@ struct FeedbackGains {
 using Poles = std::array<std::complex<double>, 3>;
 
 /// Gains (9) for the requested poles (ERRATA E1 sign). Poles must have negative real
-/// parts and come as a real triple or one real pole plus a conjugate pair.
+/// parts and come as a real triple or one real pole plus a conjugate pair (InputError
+/// otherwise).
 FeedbackGains gains_for_poles(const Poles& poles, double omega);
 FeedbackGains gains_for_poles(double a, double b, double c, double omega);
 

@@ -14,6 +14,11 @@ namespace {
 
 Eigen::Vector3d vec3(const io::Node& n) { return {n[0].number(), n[1].number(), n[2].number()}; }
 
+void check_not_at_rest(const plan::Plan& plan, double t) {
+  if (plan.segments()[plan.segment_at(t)].spec.phase == plan::Phase::Rest)
+    throw InputError("t = " + format_time(t) + " s is in a rest segment; a reactive step needs a walking phase");
+}
+
 }  // namespace
 
 EstimatedPush estimated_push_from_document(const io::Document& doc, double t) {
@@ -67,13 +72,12 @@ EstimatedPush estimated_push_from_document(const io::Document& doc, double t) {
 
 void check_walking_at(const plan::Plan& plan, double t) {
   check_inside_walk(plan, t);
-  if (plan.segments()[plan.segment_at(t)].spec.phase == plan::Phase::Rest)
-    throw InputError("t = " + format_time(t) + " s is in a rest segment; a reactive step needs a walking phase");
+  check_not_at_rest(plan, t);
 }
 
 plan::Footsteps cut_window(const plan::Footsteps& walk, const plan::Plan& plan, double t, const plan::ComState& x_at,
                            int n_free, std::vector<int>* window_steps) {
-  check_walking_at(plan, t);
+  check_not_at_rest(plan, t);
   const std::size_t j = plan.segment_at(t);
   const plan::Segment& seg = plan.segments()[j];
   const int k = seg.spec.step;
@@ -199,7 +203,7 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot, const plan::Footsteps& walk,
                                                        const plan::Plan& plan, double t) {
-  check_walking_at(plan, t);
+  check_not_at_rest(plan, t);
   const plan::PlanState now = plan.at(t);
   const plan::Segment& seg = plan.segments()[now.segment];
   std::vector<int> feet{seg.spec.step};

@@ -88,8 +88,8 @@ PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, 
 
 /// The selector bounds (28) relative to the ideal ZMP at t from the robot's sole
 /// rectangles: the stance sole in SS, the axis-aligned box of both soles in DS (each sole
-/// rotated by its step's yaw), per axis [lower, upper]. InputError unless check_walking_at(t)
-/// holds or when the ideal ZMP at t is outside those soles.
+/// rotated by its step's yaw), per axis [lower, upper]. InputError in a rest segment or when
+/// the ideal ZMP at t is outside those soles.
 std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot, const plan::Footsteps& walk,
                                                        const plan::Plan& plan, double t);
 
