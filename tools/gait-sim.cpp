@@ -91,7 +91,8 @@ struct RunCommand {
   }
 
   int operator()() {
-    const plan::Footsteps walk = plan::load_footsteps(c.walk);
+    const plan::FootstepsDocument doc = plan::load_footsteps_document(c.walk);
+    const plan::Footsteps& walk = doc.walk;
     const robot::Robot robot = robot::load_robot(c.robot);
     sim::SimConfig cfg = c.config();
     cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(c.strategy); });
@@ -111,7 +112,7 @@ struct RunCommand {
     std::unique_ptr<io::OutputFile> meta, summary;
     if (log && !log->is_stdout()) {
       meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
-      meta->write(sim::log_meta_json(walk, robot, push, cfg, res).dump(2) + "\n");
+      meta->write(sim::log_meta_json(walk, robot, push, cfg, res, doc.extra).dump(2) + "\n");
     }
     if (!summary_out.empty()) {
       summary = std::make_unique<io::OutputFile>(summary_out);

@@ -67,7 +67,6 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
 
 void ClosedLoop::reset(Plant& plant) {
   walk_ = walk0_;
-  walk_.document = nullptr;  // the working copy is re-planned often: no JSON tree to copy along
   if (plan_version_ != 0) plan_ = plan::plan_analytic(walk_);
   plan_version_ = 1;
   land_ = landing_times(plan_, walk_.steps.size());

@@ -114,12 +114,12 @@ void write_log_row(io::CsvWriter& w, const Tick& t) {
 }
 
 io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
-                       const SimConfig& cfg, const SimResult& r) {
+                       const SimConfig& cfg, const SimResult& r, const io::Json& walk_extra) {
   return {{"schema", "gaitkit.simlog/1"},
           {"dt_s", cfg.dt},
           {"columns", log_header()},
           {"robot", robot::robot_to_json(robot)},
-          {"walk", plan::footsteps_to_json(walk)},
+          {"walk", plan::footsteps_to_json(walk, walk_extra)},
           {"sensors",
            {{"force", noise_json(cfg.sensors.force)},
             {"torque", noise_json(cfg.sensors.torque)},

@@ -38,9 +38,10 @@ const LogColumn* log_column_of_signal(const std::string& signal);
 /// One row per tick, numbers in round-trip precision.
 void write_log_row(io::CsvWriter& w, const Tick& t);
 
-/// The sidecar LOG.meta.json: what is needed to interpret the log (robot, walk,
-/// sensor setup, dt, controller parameters).
+/// The sidecar LOG.meta.json: what is needed to interpret the log (robot, walk with the
+/// blocks of its document that gaitkit does not interpret, sensor setup, dt, controller
+/// parameters).
 io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
-                       const SimConfig& cfg, const SimResult& r);
+                       const SimConfig& cfg, const SimResult& r, const io::Json& walk_extra = io::Json::object());
 
 }  // namespace gaitkit::sim
