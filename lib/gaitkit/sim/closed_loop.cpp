@@ -126,6 +126,11 @@ void ClosedLoop::measure(Plant& plant, double t, const Eigen::Vector3d& push) {
   if (now_.ideal.segment != support_segment_ || plan_version_ != support_version_) {
     feet_ = feet_in_contact(seg, now_.ideal.segment, walk_.steps.size());
     polygon_ = support_polygon(robot_, walk_, feet_);
+    const auto on = feet_by_side(walk_, feet_);
+    for (int sd = 0; sd < 2; ++sd) {
+      contact_[sd] = on[sd] != nullptr;  // a foot in the air does not count
+      sensor_[sd] = on[sd] ? sensor_position(robot_, *on[sd]) : Eigen::Vector3d::Zero();
+    }
     support_segment_ = now_.ideal.segment;
     support_version_ = plan_version_;
   }
@@ -138,11 +143,7 @@ void ClosedLoop::measure(Plant& plant, double t, const Eigen::Vector3d& push) {
   tk_.imu = r.imu;
   now_.x = r.com;
   now_.v = r.com_velocity;
-  const auto on = feet_by_side(walk_, feet_);
-  const Eigen::Vector3d none = Eigen::Vector3d::Zero();  // a foot in the air does not count
-  if (!measured_zmp(r.right, on[0] ? sensor_position(robot_, *on[0]) : none, r.left,
-                    on[1] ? sensor_position(robot_, *on[1]) : none, seg.spec.zmp_start.z(), now_.p_meas,
-                    {on[0] != nullptr, on[1] != nullptr}))
+  if (!measured_zmp(r.right, sensor_[0], r.left, sensor_[1], seg.spec.zmp_start.z(), now_.p_meas, contact_))
     now_.p_meas = Eigen::Vector2d(now_.ideal.axis[0].p, now_.ideal.axis[1].p);  // unloaded feet: no measurement
 }
 

@@ -138,6 +138,8 @@ class ClosedLoop {
   std::size_t support_segment_ = 0, support_version_ = 0;
   std::vector<int> feet_;
   Polygon polygon_;
+  std::array<bool, 2> contact_{};              ///< right, left on the ground
+  std::array<Eigen::Vector3d, 2> sensor_{};    ///< F/T sensor positions of the feet on the ground
   SimResult res_;
   double peak_zmp_dev2_ = 0;
 

@@ -33,13 +33,15 @@ class LipmPlant final : public Plant {
   double dt_, mass_;
   SensorSetup setup_;
   SensorNoise noise_;
-  plan::Footsteps walk_;
-  plan::Plan plan_;
+  const plan::Footsteps* walk_ = nullptr;  ///< the walk being realised (see Plant::follow)
+  const plan::Plan* plan_ = nullptr;
   std::size_t k_ = 0;  ///< tick: t = k dt
   // the support at the last measure(), held over the period
   std::size_t support_segment_ = std::size_t(-1);
   bool support_stale_ = true;
-  std::array<int, 2> on_{-1, -1};  ///< step in contact per side (right, left), -1 in the air
+  std::array<const plan::Step*, 2> on_{};  ///< step in contact per side (right, left), nullptr in the air
+  std::array<Eigen::Vector3d, 2> sensor_{};  ///< their F/T sensor positions
+  double segment_end_ = -1;                  ///< start of the next segment: no search before it
   Polygon polygon_;
   double omega_ = 0;
   lipm::ExactStep step_;

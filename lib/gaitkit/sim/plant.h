@@ -43,6 +43,8 @@ class Plant {
   /// Back to t = 0 at the first state of `plan`, realising `walk`.
   virtual void reset(const plan::Footsteps& walk, const plan::Plan& plan) = 0;
   /// From now on the robot realises this walk (a reactive step moved steps ahead of it).
+  /// A plant may keep references to `walk` and `plan` until the next follow() or reset():
+  /// the caller keeps them alive and calls follow() again whenever it changes them.
   virtual void follow(const plan::Footsteps& walk, const plan::Plan& plan) = 0;
   /// The sensor readings at the current time with the external force `push` acting, N.
   virtual const SensorReadings& measure(const Eigen::Vector3d& push) = 0;
