@@ -1,5 +1,7 @@
 #include "gaitkit/io/json.h"
 
+#include "gaitkit/io/text.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -128,15 +130,6 @@ const Json* schema_at(const Json& root, const std::vector<std::string>& tokens) 
   return node;
 }
 
-std::string fmt_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  // prefer the short form when it round-trips
-  char shortbuf[64];
-  std::snprintf(shortbuf, sizeof shortbuf, "%g", v);
-  return std::strtod(shortbuf, nullptr) == v ? shortbuf : buf;
-}
-
 std::string describe_type(const Json& t) {
   auto one = [](const std::string& s) { return s == "integer" ? std::string("integer") : s; };
   if (t.is_string()) return one(t.get<std::string>());
@@ -156,10 +149,10 @@ std::string friendly(const std::string& desc, const Json* node, const Json& inst
   }
   if (starts("Expected number") && node) {
     std::string m = "expected a number";
-    if (node->contains("exclusiveMinimum")) m += " > " + fmt_number((*node)["exclusiveMinimum"].get<double>());
-    if (node->contains("minimum")) m += " >= " + fmt_number((*node)["minimum"].get<double>());
-    if (node->contains("exclusiveMaximum")) m += " < " + fmt_number((*node)["exclusiveMaximum"].get<double>());
-    if (node->contains("maximum")) m += " <= " + fmt_number((*node)["maximum"].get<double>());
+    if (node->contains("exclusiveMinimum")) m += " > " + format_number((*node)["exclusiveMinimum"].get<double>());
+    if (node->contains("minimum")) m += " >= " + format_number((*node)["minimum"].get<double>());
+    if (node->contains("exclusiveMaximum")) m += " < " + format_number((*node)["exclusiveMaximum"].get<double>());
+    if (node->contains("maximum")) m += " <= " + format_number((*node)["maximum"].get<double>());
     return m + ", got " + instance.dump();
   }
   if (starts("Failed to match against any enum") && node && node->contains("enum")) {

@@ -14,13 +14,12 @@
 #include <vector>
 
 #include "gaitkit/io/json.h"
+#include "gaitkit/plan/side.h"
 
 namespace gaitkit::plan {
 
-enum class Side { Left, Right, Unspecified };
 enum class StartPhase { Single, Double, Rest };
 
-const char* to_string(Side s);
 const char* to_string(StartPhase p);
 
 struct Step {

@@ -211,7 +211,7 @@ std::array<std::array<double, 2>, 2> support_about_zmp(const robot::Robot& robot
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = Eigen::Vector2d::Constant(-INFINITY);
   for (int k : feet) {
     const plan::Step& st = walk.steps[k];
-    const robot::Foot& foot = robot.foot(st.side == plan::Side::Left ? robot::Side::Left : robot::Side::Right);
+    const robot::Foot& foot = robot.foot(robot::side_of(st.side));
     const Eigen::Rotation2Dd R(st.yaw);
     for (double bx : foot.bounds_x)
       for (double by : foot.bounds_y) {

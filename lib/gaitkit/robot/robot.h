@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "gaitkit/plan/side.h"
 #include "gaitkit/robot/posture.h"
 
 namespace gaitkit::robot {
@@ -32,6 +33,9 @@ inline constexpr std::array<Side, 2> kSides{Side::Right, Side::Left};
 
 const char* to_string(Side s);  ///< "right", "left"
 inline std::size_t index(Side s) { return static_cast<std::size_t>(s); }
+/// The robot's foot of a footstep side (an unspecified side counts as right, as in the
+/// plan's layout, which alternates from the first step).
+inline Side side_of(plan::Side s) { return s == plan::Side::Left ? Side::Left : Side::Right; }
 
 using Interval = std::array<double, 2>;  ///< [lo, hi]
 

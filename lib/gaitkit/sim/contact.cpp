@@ -4,8 +4,6 @@
 
 namespace gaitkit::sim {
 
-robot::Side robot_side(plan::Side s) { return s == plan::Side::Left ? robot::Side::Left : robot::Side::Right; }
-
 std::vector<int> feet_in_contact(const plan::Segment& seg, std::size_t index, std::size_t n_steps) {
   switch (seg.spec.phase) {
     case plan::Phase::SS: return {seg.spec.step};
@@ -34,11 +32,11 @@ double sensor_height(const robot::Robot& r, robot::Side s) {
 }
 
 Eigen::Vector3d sensor_position(const robot::Robot& r, const plan::Step& step) {
-  return {step.position.x(), step.position.y(), step.position.z() + sensor_height(r, robot_side(step.side))};
+  return {step.position.x(), step.position.y(), step.position.z() + sensor_height(r, robot::side_of(step.side))};
 }
 
 Polygon sole_polygon(const robot::Robot& r, const plan::Step& step) {
-  const robot::Foot& f = r.foot(robot_side(step.side));
+  const robot::Foot& f = r.foot(robot::side_of(step.side));
   return Polygon::rectangle(step.position.head<2>(), step.yaw, f.bounds_x[0], f.bounds_x[1], f.bounds_y[0],
                             f.bounds_y[1]);
 }

@@ -17,11 +17,8 @@
 
 namespace gaitkit::sim {
 
-/// The robot's foot of a plan side (an unspecified side counts as right, as in the plan's
-/// layout, which alternates from the first step).
-robot::Side robot_side(plan::Side s);
-/// 0 for the right foot, 1 for the left (robot::index of robot_side).
-inline std::size_t side_index(plan::Side s) { return robot::index(robot_side(s)); }
+/// 0 for the right foot, 1 for the left (robot::index of robot::side_of).
+inline std::size_t side_index(plan::Side s) { return robot::index(robot::side_of(s)); }
 
 /// The step indices on the ground during segment `index` (of `n_segments`) of a rest
 /// walk with `n_steps` steps, in the walk's order (see the table above).
