@@ -27,6 +27,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(valijson REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(mujoco REQUIRED)  # libmujoco-dev 2.2.2 (needs libqhull-dev, libopengl-dev)
 find_package(Threads REQUIRED)
 
 add_subdirectory(lib)

@@ -15,7 +15,9 @@ target_include_directories(gaitkit PUBLIC
 target_compile_options(gaitkit PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(gaitkit
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE valijson Ceres::ceres urdfdom::urdfdom_model)
+  PRIVATE valijson Ceres::ceres urdfdom::urdfdom_model mujoco::mujoco)
+# The version generated files record (one source, so that a version bump rebuilds only it).
+set_source_files_properties(gaitkit/sim/mjcf_export.cpp PROPERTIES COMPILE_DEFINITIONS GAITKIT_VERSION="${PROJECT_VERSION}")
 set_target_properties(gaitkit PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS gaitkit EXPORT gaitkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

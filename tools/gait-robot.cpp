@@ -3,11 +3,14 @@
 #include <cstdio>
 
 #include "gaitkit/io/cli.h"
+#include "gaitkit/io/json.h"
 #include "gaitkit/io/output.h"
+#include "gaitkit/io/text.h"
 #include "gaitkit/robot/describe.h"
 #include "gaitkit/robot/posture_json.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/robot/urdf.h"
+#include "gaitkit/sim/mjcf_export.h"
 
 int main(int argc, char** argv) {
   return gaitkit::io::run_tool("gait-robot", [&]() -> int {
@@ -18,10 +21,12 @@ int main(int argc, char** argv) {
         "      --foot r_foot --foot l_foot -o robot.json\n"
         "  gait-robot describe jvrc1.urdf --posture half-sitting.json --sole-file R_ANKLE_P_S.rsdf \\\n"
         "      --sole-file L_ANKLE_P_S.rsdf --ft rfsensor --ft lfsensor\n"
+        "  gait-robot describe data/robots/hrp2class.urdf --posture data/robots/hrp2class-walk-posture.json \\\n"
+        "      --foot r_foot --foot l_foot --mjcf hrp2class.xml -o robot.json\n"
         "  gait-robot check robot.json\n"};
     app.require_subcommand(1);
 
-    std::string urdf, posture_file, output = "-", imu;
+    std::string urdf, posture_file, output = "-", imu, mjcf;
     std::vector<std::string> soles, sole_files, feet, ft;
     double gravity = 9.81, step_cycle = 0;
     CLI::App* describe = app.add_subcommand(
@@ -42,6 +47,9 @@ int main(int argc, char** argv) {
     describe->add_option("--gravity", gravity, "m/s^2 (default 9.81)")->check(CLI::PositiveNumber);
     describe->add_option("--step-cycle", step_cycle, "nominal step cycle to record, s")->check(CLI::PositiveNumber);
     describe->add_option("-o,--output", output, "robot document, or - for stdout (default)");
+    describe->add_option("--mjcf", mjcf,
+                         "also write the MuJoCo model (MJCF) of the robot at the posture: free joint 'root', sole boxes,\n"
+                         "F/T and IMU sites and sensors, position actuators (contract: lib/gaitkit/sim/mjcf_export.h)");
 
     std::string check_file;
     CLI::App* check = app.add_subcommand("check",
@@ -64,7 +72,8 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    const robot::Model model = robot::load_urdf(urdf);
+    const std::string urdf_text = io::read_text(urdf);
+    const robot::Model model = robot::parse_urdf(urdf_text, io::source_name(urdf));
     robot::DescribeOptions opt;
     if (!posture_file.empty()) opt.posture = robot::load_posture(posture_file);
     for (const auto& s : soles) opt.soles.push_back(io::for_flag("--sole", [&] { return robot::parse_sole_spec(s); }));
@@ -81,6 +90,25 @@ int main(int argc, char** argv) {
                    "gait-robot: note: the soles are not coplanar at this posture: after leveling the right/left soles "
                    "are tilted by %.3g/%.3g rad and at z = %.3g/%.3g m\n",
                    lev.sole_tilt[0], lev.sole_tilt[1], lev.sole_z[0], lev.sole_z[1]);
+    if (!mjcf.empty()) {
+      // The command as recorded in the model: file names without directories, no outputs.
+      std::string command = "gait-robot describe " + robot::base_name(urdf);
+      auto arg = [&](const char* flag, const std::string& v) { command += std::string(" ") + flag + " " + v; };
+      if (!posture_file.empty()) arg("--posture", robot::base_name(posture_file));
+      for (const auto& s : soles) arg("--sole", s);
+      for (const auto& f : sole_files) arg("--sole-file", robot::base_name(f));
+      for (const auto& f : feet) arg("--foot", f);
+      for (const auto& f : ft) arg("--ft", f);
+      if (!imu.empty()) arg("--imu", imu);
+      if (gravity != 9.81) arg("--gravity", io::format_number(gravity));
+      if (step_cycle > 0) arg("--step-cycle", io::format_number(step_cycle));
+      sim::MjcfOptions mo;
+      mo.command = command + " --mjcf " + robot::base_name(mjcf);
+      const std::string xml = sim::mjcf_from_urdf(urdf_text, model, r, mo);
+      io::OutputFile mj(mjcf);
+      mj.write(xml);
+      mj.commit();
+    }
     io::OutputFile out(output);
     out.write(robot::robot_to_json(r).dump(2) + "\n");
     out.commit();

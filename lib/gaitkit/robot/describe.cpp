@@ -251,4 +251,17 @@ Robot describe(const Model& model, const DescribeOptions& o) {
   return r;
 }
 
+Eigen::Isometry3d leveled_root_pose(const Model& model, const Robot& robot) {
+  const Foot& f = robot.foot(Side::Right);
+  if (!robot.leveling || !f.position)
+    throw InputError("robot '" + robot.name + "': no leveling or foot position (not a describe() result)");
+  const int link = require_link(model, "foot", f.link);
+  const std::vector<Eigen::Isometry3d> T = forward_kinematics(model, joint_values(model, robot.posture));
+  const Eigen::Vector3d origin = T[link] * f.sole_in_link() * Eigen::Vector3d(f.ankle.x(), f.ankle.y(), 0);
+  Eigen::Isometry3d W = Eigen::Isometry3d::Identity();
+  W.linear() = Eigen::AngleAxisd(robot.leveling->angle, robot.leveling->axis).toRotationMatrix();
+  W.translation() = *f.position - W.linear() * origin;
+  return W;
+}
+
 }  // namespace gaitkit::robot

@@ -50,6 +50,12 @@ struct DescribeOptions {
 
 Robot describe(const Model& model, const DescribeOptions& options);
 
+/// The pose of the root link in the world of `robot` (a describe() result of `model`):
+/// the leveling rotation, and the translation that puts the right foot origin at its
+/// recorded position. InputError when the robot has no leveling or foot positions (a
+/// hand-written document) or names a foot link `model` does not have.
+Eigen::Isometry3d leveled_root_pose(const Model& model, const Robot& robot);
+
 /// The file name without directories (documents record sources location-independently).
 std::string base_name(const std::string& path);
 

@@ -52,6 +52,7 @@ struct Joint {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< joint frame in the parent link frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();           ///< unit axis in the joint frame
   std::optional<double> lower, upper;                        ///< position limits (rad or m)
+  std::optional<double> effort;                              ///< URDF <limit effort> (N m or N), when positive
   std::optional<Mimic> mimic;
   bool movable() const {
     return type == JointType::Revolute || type == JointType::Continuous || type == JointType::Prismatic;

@@ -175,6 +175,7 @@ Model parse_urdf(std::string_view xml, const std::string& source) {
       joint.lower = j->limits->lower;
       joint.upper = j->limits->upper;
     }
+    if (j->limits && joint.movable() && j->limits->effort > 0) joint.effort = j->limits->effort;
     if (j->mimic) joint.mimic = Mimic{j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
     m.joints.push_back(std::move(joint));
   }

@@ -1,0 +1,472 @@
+#include "gaitkit/sim/mjcf_export.h"
+
+#include <mujoco/mujoco.h>
+#include <tinyxml.h>  // TinyXML v1, the XML library of bookworm's urdfdom (see robot/sole.cpp)
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "gaitkit/io/error.h"
+#include "gaitkit/io/text.h"
+#include "gaitkit/robot/describe.h"
+#include "gaitkit/robot/kinematics.h"
+#include "gaitkit/sim/mujoco_model.h"
+
+#ifndef GAITKIT_VERSION
+#define GAITKIT_VERSION "unknown"
+#endif
+
+namespace gaitkit::sim {
+
+const char* gaitkit_version() { return GAITKIT_VERSION; }
+
+namespace {
+
+using io::format_number;
+using robot::Side;
+constexpr std::array<const char*, 2> kPrefix{"rf", "lf"};  // by robot::index(Side)
+
+// Contact parameters of every geom (MuJoCo's defaults, written out so the file says them).
+constexpr const char* kFriction = "1 0.005 0.0001";
+constexpr const char* kSolref = "0.02 1";
+constexpr const char* kSolimp = "0.9 0.95 0.001";
+constexpr double kSiteSize = 0.005;
+
+std::string nums(const double* v, int n) {
+  std::string s;
+  for (int i = 0; i < n; ++i) {
+    if (i) s += ' ';
+    s += format_number(v[i] == 0 ? 0.0 : v[i]);  // no "-0"
+  }
+  return s;
+}
+std::string nums(const Eigen::Vector3d& v) { return nums(v.data(), 3); }
+std::string quat_text(const Eigen::Quaterniond& rot) {
+  const Eigen::Quaterniond q = rot.normalized();
+  const double v[4] = {q.w(), q.x(), q.y(), q.z()};
+  return nums(v, 4);
+}
+Eigen::Vector3d vec3(const mjtNum* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
+Eigen::Quaterniond quat(const mjtNum* p) { return Eigen::Quaterniond(p[0], p[1], p[2], p[3]); }
+
+TiXmlElement* add(TiXmlNode* parent, const char* name) {
+  return parent->InsertEndChild(TiXmlElement(name))->ToElement();
+}
+
+// --- 1. The URDF MuJoCo reads -----------------------------------------------------------
+
+bool simple_shape(const TiXmlElement* collision) {
+  const TiXmlElement* g = collision->FirstChildElement("geometry");
+  const TiXmlElement* shape = g ? g->FirstChildElement() : nullptr;
+  if (!shape) return false;
+  const std::string v = shape->Value();
+  return v == "box" || v == "cylinder" || v == "sphere";
+}
+
+std::string mujoco_urdf(const std::string& text, const robot::Model& model, const std::set<std::string>& bare) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  TiXmlElement* root = doc.RootElement();
+  if (doc.Error() || !root) throw InputError(model.source + ": " + doc.ErrorDesc());
+  for (TiXmlNode* n = root->FirstChild(); n;) {
+    TiXmlNode* next = n->NextSibling();
+    TiXmlElement* e = n->ToElement();
+    const std::string kind = e ? e->Value() : "";
+    if (e && kind != "link" && kind != "joint") {
+      root->RemoveChild(n);  // materials, transmissions, gazebo, sensor, mujoco blocks
+    } else if (kind == "link") {
+      const char* name = e->Attribute("name");
+      const bool bare_link = name && bare.count(name);
+      for (TiXmlNode* c = e->FirstChild(); c;) {
+        TiXmlNode* next_c = c->NextSibling();
+        const TiXmlElement* ce = c->ToElement();
+        const std::string v = ce ? ce->Value() : "";
+        if (v == "visual" || (v == "collision" && (bare_link || !simple_shape(ce)))) e->RemoveChild(c);
+        c = next_c;
+      }
+    }
+    n = next;
+  }
+  TiXmlElement mujoco("mujoco");
+  TiXmlElement* compiler = add(&mujoco, "compiler");
+  compiler->SetAttribute("fusestatic", "false");
+  compiler->SetAttribute("inertiafromgeom", "false");
+  compiler->SetAttribute("discardvisual", "false");
+  root->InsertBeforeChild(root->FirstChild(), mujoco);
+  TiXmlElement world("link");
+  world.SetAttribute("name", "world");
+  root->InsertEndChild(world);
+  TiXmlElement* joint = add(root, "joint");
+  joint->SetAttribute("name", "root");
+  joint->SetAttribute("type", "floating");
+  add(joint, "parent")->SetAttribute("link", "world");
+  add(joint, "child")->SetAttribute("link", model.links[model.root].name);
+  TiXmlPrinter printer;
+  doc.Accept(&printer);
+  return printer.CStr();
+}
+
+// --- 2. What the export needs from the robot --------------------------------------------
+
+struct FootParts {
+  int foot_link = -1, sensor_link = -1;
+  Eigen::Isometry3d sole_in_sensor;  // sole frame in the sensor link frame
+  Eigen::Vector3d foot_origin_in_sole;
+};
+
+FootParts foot_parts(const robot::Model& model, const robot::Robot& robot, Side side,
+                     const std::vector<Eigen::Isometry3d>& T) {
+  const std::string where = model.source + ": --mjcf: ";
+  FootParts p;
+  const robot::Foot& f = robot.foot(side);
+  p.foot_link = model.find_link(f.link);
+  if (p.foot_link < 0) throw InputError(where + "no foot link named '" + f.link + "'");
+  const robot::FtSensor* ft = robot.ft_sensor(side);
+  if (!ft)
+    throw InputError(where + "no force/torque sensor frame on the " + robot::to_string(side) +
+                     " foot (give --ft LINK)");
+  p.sensor_link = model.find_link(ft->name);
+  if (p.sensor_link < 0) throw InputError(where + "no link named '" + ft->name + "'");
+  for (int l = p.sensor_link; l != p.foot_link;) {
+    const int j = model.links[l].parent_joint;
+    if (j < 0 || model.joints[j].type != robot::JointType::Fixed)
+      throw InputError(where + "force/torque sensor frame '" + ft->name + "' is not rigidly attached to foot link '" +
+                       f.link + "'");
+    l = model.joints[j].parent;
+  }
+  p.sole_in_sensor = T[p.sensor_link].inverse() * T[p.foot_link] * f.sole_in_link();
+  p.foot_origin_in_sole = Eigen::Vector3d(f.ankle.x(), f.ankle.y(), 0);
+  return p;
+}
+
+// --- 3. The MJCF -------------------------------------------------------------------------
+
+struct Writer {
+  const mjModel* m;
+  const robot::Model& model;
+  const robot::Robot& robot;
+  const MjcfOptions& opt;
+  robot::JointValues q;
+  Eigen::Isometry3d root_pose;
+  std::array<FootParts, 2> feet;
+  int imu_link = -1;
+  std::vector<std::vector<int>> children;  // body tree of m
+
+  double value(const char* joint) const {
+    const int j = model.find_joint(joint);
+    return j < 0 ? 0.0 : q[j];
+  }
+
+  void body(TiXmlElement* parent, int b) {
+    TiXmlElement* e = add(parent, "body");
+    const std::string name = mj_id2name(m, mjOBJ_BODY, b) ? mj_id2name(m, mjOBJ_BODY, b) : "";
+    if (!name.empty()) e->SetAttribute("name", name);
+    // The body frame at the posture: origin * (joint motion at its posture value).
+    Eigen::Vector3d pos = vec3(m->body_pos + 3 * b);
+    Eigen::Quaterniond rot = quat(m->body_quat + 4 * b);
+    std::vector<int> joints;
+    for (int j = 0; j < m->njnt; ++j)
+      if (m->jnt_bodyid[j] == b) joints.push_back(j);
+    for (int j : joints) {
+      const Eigen::Vector3d axis = vec3(m->jnt_axis + 3 * j), jpos = vec3(m->jnt_pos + 3 * j);
+      const double v = m->jnt_type[j] == mjJNT_FREE ? 0 : value(mj_id2name(m, mjOBJ_JOINT, j));
+      if (m->jnt_type[j] == mjJNT_FREE) {
+        pos = root_pose.translation();
+        rot = Eigen::Quaterniond(root_pose.linear());
+      } else if (m->jnt_type[j] == mjJNT_HINGE) {
+        const Eigen::Quaterniond r(Eigen::AngleAxisd(v, axis));
+        pos += rot * (jpos - r * jpos);
+        rot = rot * r;
+      } else if (m->jnt_type[j] == mjJNT_SLIDE) {
+        pos += rot * (axis * v);
+      }
+    }
+    e->SetAttribute("pos", nums(pos));
+    e->SetAttribute("quat", quat_text(rot.normalized()));
+    if (m->body_mass[b] > 0) {
+      TiXmlElement* in = add(e, "inertial");
+      in->SetAttribute("pos", nums(m->body_ipos + 3 * b, 3));
+      in->SetAttribute("quat", nums(m->body_iquat + 4 * b, 4));
+      in->SetAttribute("mass", format_number(m->body_mass[b]));
+      in->SetAttribute("diaginertia", nums(m->body_inertia + 3 * b, 3));
+    }
+    for (int j : joints) joint(e, j);
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == b) geom(e, g);
+    const int link = model.find_link(name);
+    for (Side side : robot::kSides) {
+      const FootParts& f = feet[robot::index(side)];
+      if (link != f.sensor_link) continue;
+      sole(e, side, f);
+    }
+    if (link == imu_link) site(e, "imu", Eigen::Isometry3d::Identity());
+    for (int c : children[b]) body(e, c);
+  }
+
+  void joint(TiXmlElement* body, int j) {
+    TiXmlElement* e = add(body, "joint");
+    const char* name = mj_id2name(m, mjOBJ_JOINT, j);
+    if (name) e->SetAttribute("name", name);
+    if (m->jnt_type[j] == mjJNT_FREE) {
+      e->SetAttribute("type", "free");
+      e->SetAttribute("limited", "false");
+      e->SetAttribute("damping", "0");
+      e->SetAttribute("armature", "0");
+      return;
+    }
+    if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE)
+      throw InputError(model.source + ": --mjcf: joint '" + (name ? name : "") + "' is neither revolute nor prismatic");
+    e->SetAttribute("type", m->jnt_type[j] == mjJNT_HINGE ? "hinge" : "slide");
+    e->SetAttribute("pos", nums(m->jnt_pos + 3 * j, 3));
+    e->SetAttribute("axis", nums(m->jnt_axis + 3 * j, 3));
+    e->SetAttribute("ref", format_number(name ? value(name) : 0.0));
+    e->SetAttribute("limited", m->jnt_limited[j] ? "true" : "false");
+    if (m->jnt_limited[j]) e->SetAttribute("range", nums(m->jnt_range + 2 * j, 2));
+    e->SetAttribute("damping", format_number(opt.damping));
+    e->SetAttribute("armature", format_number(opt.armature));
+  }
+
+  void geom(TiXmlElement* body, int g) {
+    static const std::map<int, std::pair<const char*, int>> kTypes{{mjGEOM_BOX, {"box", 3}},
+                                                                   {mjGEOM_CYLINDER, {"cylinder", 2}},
+                                                                   {mjGEOM_SPHERE, {"sphere", 1}},
+                                                                   {mjGEOM_CAPSULE, {"capsule", 2}},
+                                                                   {mjGEOM_ELLIPSOID, {"ellipsoid", 3}}};
+    const auto t = kTypes.find(m->geom_type[g]);
+    if (t == kTypes.end()) return;
+    TiXmlElement* e = add(body, "geom");
+    e->SetAttribute("type", t->second.first);
+    e->SetAttribute("size", nums(m->geom_size + 3 * g, t->second.second));
+    e->SetAttribute("pos", nums(m->geom_pos + 3 * g, 3));
+    e->SetAttribute("quat", nums(m->geom_quat + 4 * g, 4));
+  }
+
+  void site(TiXmlElement* body, const std::string& name, const Eigen::Isometry3d& pose) {
+    TiXmlElement* e = add(body, "site");
+    e->SetAttribute("name", name);
+    e->SetAttribute("pos", nums(pose.translation()));
+    e->SetAttribute("quat", quat_text(Eigen::Quaterniond(pose.linear())));
+  }
+
+  void sole(TiXmlElement* body, Side side, const FootParts& f) {
+    const robot::Foot& foot = robot.foot(side);
+    const std::string p = kPrefix[robot::index(side)];
+    const double h = opt.sole_thickness;
+    TiXmlElement* g = add(body, "geom");
+    g->SetAttribute("name", p + "_sole");
+    g->SetAttribute("type", "box");
+    g->SetAttribute("size", nums(Eigen::Vector3d(foot.length / 2, foot.width / 2, h / 2)));
+    g->SetAttribute("pos", nums(f.sole_in_sensor * Eigen::Vector3d(foot.center.x(), foot.center.y(), h / 2)));
+    g->SetAttribute("quat", quat_text(Eigen::Quaterniond(f.sole_in_sensor.linear())));
+    site(body, p + "_sensor", Eigen::Isometry3d::Identity());
+    site(body, p + "_sole_site", f.sole_in_sensor);
+    Eigen::Isometry3d origin = f.sole_in_sensor;
+    origin.translation() = f.sole_in_sensor * f.foot_origin_in_sole;
+    site(body, p + "_foot_origin", origin);
+  }
+};
+
+std::string header_comment(const robot::Model& model, const robot::Robot& robot, const MjcfOptions& opt) {
+  std::ostringstream c;
+  const auto& R = robot.foot(Side::Right);
+  const auto& L = robot.foot(Side::Left);
+  c << "\n  MuJoCo model of '" << robot.name << "' (" << robot::base_name(model.source) << ") for the gaitkit MuJoCo plant.\n"
+    << "  Generated by gaitkit " << gaitkit_version() << ", gait-robot describe --mjcf; the command is in\n"
+    << "  <custom><text name=\"gaitkit_command\"> below (an XML comment cannot hold two hyphens in a row).\n"
+    << "  Do not edit by hand: regenerate it (data/robots/README.md).\n\n"
+    << "  Contract (lib/gaitkit/sim/mjcf_export.h; rf = right foot, lf = left foot):\n"
+    << "  - free joint 'root' on the root link '" << model.links[model.root].name << "'. qpos0 is the posture '"
+    << robot.posture.name << "' of the robot document,\n"
+    << "    leveled as gait-robot levels it (soles on z = 0, foot origins' midpoint at x = y = 0): bodies written at\n"
+    << "    the posture, joint ref = posture value, so qpos is the URDF joint angle. Keyframe 'init' = qpos0 with ctrl = the posture (reset with\n"
+    << "    mj_resetDataKeyframe; mj_resetData leaves ctrl = 0 and the actuators pull every joint to 0).\n"
+    << "  - sole boxes 'rf_sole' (" << R.length << " x " << R.width << " m) and 'lf_sole' (" << L.length << " x " << L.width
+    << " m), " << opt.sole_thickness << " m thick,\n"
+    << "    bottom face on the sole plane, massless, on the F/T sensor link bodies (below the sensors):\n"
+    << "    '" << robot.ft_sensor(Side::Right)->name << "', '" << robot.ft_sensor(Side::Left)->name << "'.\n"
+    << "  - collisions: world geoms (floor, terrain) contype 1 conaffinity 0; robot geoms (the soles and the\n"
+    << "    URDF's box/cylinder/sphere collisions of the other links) contype 0 conaffinity 1: the robot touches\n"
+    << "    the world only, never itself. Any contact of a non-sole geom with the world is a fall.\n"
+    << "  - sites: rf_sensor, lf_sensor (F/T frames); rf_sole_site, lf_sole_site (sole frames, z out of the\n"
+    << "    sole); rf_foot_origin, lf_foot_origin (foot origins, sole axes); imu ('" << robot.imu->name << "').\n"
+    << "  - sensors: rf_force, rf_torque, lf_force, lf_torque at rf_/lf_sensor (MuJoCo: site frame, force and\n"
+    << "    torque about the site that the parent body exerts on the sensor body's subtree; the ground reaction\n"
+    << "    on the foot, gaitkit's F/T wrench, is minus that rotated to the world: sim::ft_wrench);\n"
+    << "    imu_acc (accelerometer, reads +g up at rest), imu_gyro, imu_quat (framequat of the imu site).\n"
+    << "  - actuators: one position actuator per moving non-mimic URDF joint, named as the joint,\n"
+    << "    kp " << opt.kp << " N m/rad, ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited);\n"
+    << "    joints: damping " << opt.damping << " N m s/rad, armature " << opt.armature << " kg m^2, range = URDF limits.\n"
+    << "    Why: these gains stand both project robots (../shared/robots/MUJOCO.md); the same on every joint so\n"
+    << "    that the upper body holds the posture the COM was planned with; the Euler integrator takes joint\n"
+    << "    damping implicitly, so kd = 300 is stable at 1 ms on light links, and the armature (rotor inertia)\n"
+    << "    keeps kp dt^2 / (I + armature) small on them (a 0.3 kg gripper alone would be unstable).\n"
+    << "    Mimic joints follow their master by an equality constraint.\n"
+    << "  - option: timestep " << opt.timestep << " s, integrator Euler, cone pyramidal, gravity 0 0 -" << robot.gravity
+    << ".\n"
+    << "  - contacts (every geom): condim 3, friction " << kFriction << " (sliding, torsional, rolling),\n"
+    << "    solref " << kSolref << ", solimp " << kSolimp << " (MuJoCo's defaults); box-plane: 4 points per sole.\n"
+    << "  - floor: plane 'floor' on z = 0.\n"
+    << "  Masses and inertias are the URDF's as MuJoCo's URDF reader takes them (principal axes), written at full\n"
+    << "  precision; mass " << format_number(robot.mass) << " kg.\n";
+  return c.str();
+}
+
+}  // namespace
+
+std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& model, const robot::Robot& robot,
+                           const MjcfOptions& opt) {
+  const std::string where = model.source + ": --mjcf: ";
+  if (model.find_link("world") >= 0)
+    throw InputError(where + "the URDF has a link named 'world' (a robot fixed to the world); the MuJoCo model needs a "
+                             "floating base");
+  if (model.find_joint("root") >= 0) throw InputError(where + "the URDF has a joint named 'root', the free joint's name");
+  if (!robot.imu) throw InputError(where + "no IMU frame (give --imu LINK)");
+
+  Writer w{nullptr, model, robot, opt, robot::joint_values(model, robot.posture), robot::leveled_root_pose(model, robot),
+           {}, model.find_link(robot.imu->name), {}};
+  const std::vector<Eigen::Isometry3d> T = robot::forward_kinematics(model, w.q);
+  std::set<std::string> bare;
+  for (Side side : robot::kSides) {
+    w.feet[robot::index(side)] = foot_parts(model, robot, side, T);
+    bare.insert(model.links[w.feet[robot::index(side)].foot_link].name);
+    bare.insert(model.links[w.feet[robot::index(side)].sensor_link].name);
+  }
+
+  // MuJoCo's reading of the URDF.
+  const MjModelPtr m0 = compile_mujoco_text(mujoco_urdf(urdf_text, model, bare), model.source);
+  w.m = m0.get();
+  const double mass = model.total_mass();
+  if (std::abs(mj_getTotalmass(m0.get()) - mass) > 1e-9 * mass)
+    throw InputError(model.source + ": MuJoCo reads a total mass of " + format_number(mj_getTotalmass(m0.get())) +
+                     " kg where gaitkit reads " + format_number(mass) + " kg");
+  w.children.resize(m0->nbody);
+  for (int b = 1; b < m0->nbody; ++b) w.children[m0->body_parentid[b]].push_back(b);
+
+  TiXmlDocument doc;
+  doc.InsertEndChild(TiXmlComment(header_comment(model, robot, opt).c_str()));
+  TiXmlElement* mj = add(&doc, "mujoco");
+  mj->SetAttribute("model", robot.name.empty() ? "robot" : robot.name);
+  TiXmlElement* compiler = add(mj, "compiler");
+  compiler->SetAttribute("angle", "radian");
+  compiler->SetAttribute("inertiafromgeom", "false");
+  compiler->SetAttribute("fusestatic", "false");
+  TiXmlElement* option = add(mj, "option");
+  option->SetAttribute("timestep", format_number(opt.timestep));
+  option->SetAttribute("gravity", "0 0 " + format_number(-robot.gravity));
+  option->SetAttribute("integrator", "Euler");
+  option->SetAttribute("cone", "pyramidal");
+  TiXmlElement* size = add(mj, "size");
+  size->SetAttribute("njmax", "1000");
+  size->SetAttribute("nconmax", "200");
+  TiXmlElement* custom = add(mj, "custom");
+  TiXmlElement* text = add(custom, "text");
+  text->SetAttribute("name", "gaitkit_command");
+  text->SetAttribute("data", opt.command.empty() ? std::string("gait-robot describe --mjcf") : opt.command);
+  TiXmlElement* defaults = add(mj, "default");
+  TiXmlElement* dgeom = add(defaults, "geom");
+  dgeom->SetAttribute("contype", "0");
+  dgeom->SetAttribute("conaffinity", "1");
+  dgeom->SetAttribute("condim", "3");
+  dgeom->SetAttribute("friction", kFriction);
+  dgeom->SetAttribute("solref", kSolref);
+  dgeom->SetAttribute("solimp", kSolimp);
+  add(defaults, "site")->SetAttribute("size", format_number(kSiteSize));
+
+  TiXmlElement* world = add(mj, "worldbody");
+  TiXmlElement* floor = add(world, "geom");
+  floor->SetAttribute("name", "floor");
+  floor->SetAttribute("type", "plane");
+  floor->SetAttribute("size", "50 50 0.1");
+  floor->SetAttribute("contype", "1");
+  floor->SetAttribute("conaffinity", "0");
+  for (int c : w.children[0]) w.body(world, c);
+
+  // Mimic joints, actuators.
+  std::vector<std::pair<std::string, double>> actuated;  // joint, posture value
+  TiXmlElement* equality = nullptr;
+  TiXmlElement* actuators = add(mj, "actuator");
+  for (int j = 0; j < m0->njnt; ++j) {
+    if (m0->jnt_type[j] != mjJNT_HINGE && m0->jnt_type[j] != mjJNT_SLIDE) continue;
+    const std::string name = mj_id2name(m0.get(), mjOBJ_JOINT, j);
+    const robot::Joint& uj = model.joints[model.find_joint(name)];
+    if (uj.mimic) {
+      if (!equality) equality = mj->InsertBeforeChild(actuators, TiXmlElement("equality"))->ToElement();
+      TiXmlElement* e = add(equality, "joint");
+      e->SetAttribute("name", "mimic_" + name);
+      e->SetAttribute("joint1", name);
+      e->SetAttribute("joint2", uj.mimic->joint);
+      e->SetAttribute("polycoef",
+                      format_number(uj.mimic->offset) + " " + format_number(uj.mimic->multiplier) + " 0 0 0");
+      continue;
+    }
+    TiXmlElement* a = add(actuators, "position");
+    a->SetAttribute("name", name);
+    a->SetAttribute("joint", name);
+    a->SetAttribute("kp", format_number(opt.kp));
+    a->SetAttribute("ctrllimited", m0->jnt_limited[j] ? "true" : "false");
+    if (m0->jnt_limited[j]) a->SetAttribute("ctrlrange", nums(m0->jnt_range + 2 * j, 2));
+    a->SetAttribute("forcelimited", uj.effort ? "true" : "false");
+    if (uj.effort) a->SetAttribute("forcerange", format_number(-*uj.effort) + " " + format_number(*uj.effort));
+    actuated.emplace_back(name, w.value(name.c_str()));
+  }
+
+  TiXmlElement* sensors = add(mj, "sensor");
+  for (Side side : robot::kSides) {
+    const std::string p = kPrefix[robot::index(side)];
+    for (const char* kind : {"force", "torque"}) {
+      TiXmlElement* s = add(sensors, kind);
+      s->SetAttribute("name", p + "_" + kind);
+      s->SetAttribute("site", p + "_sensor");
+    }
+  }
+  TiXmlElement* acc = add(sensors, "accelerometer");
+  acc->SetAttribute("name", "imu_acc");
+  acc->SetAttribute("site", "imu");
+  TiXmlElement* gyro = add(sensors, "gyro");
+  gyro->SetAttribute("name", "imu_gyro");
+  gyro->SetAttribute("site", "imu");
+  TiXmlElement* fq = add(sensors, "framequat");
+  fq->SetAttribute("name", "imu_quat");
+  fq->SetAttribute("objtype", "site");
+  fq->SetAttribute("objname", "imu");
+
+  // The keyframe: qpos0 of the compiled model (the posture, see the header) and its ctrl.
+  auto print = [&] {
+    TiXmlPrinter printer;
+    printer.SetIndent("  ");
+    doc.Accept(&printer);
+    return std::string(printer.CStr());
+  };
+  const MjModelPtr m1 = compile_mujoco_text(print(), model.source + " (MJCF)");
+  std::string ctrl;
+  for (const auto& [name, v] : actuated) {
+    if (!ctrl.empty()) ctrl += ' ';
+    ctrl += format_number(v);
+  }
+  TiXmlElement* key = add(add(mj, "keyframe"), "key");
+  key->SetAttribute("name", "init");
+  key->SetAttribute("qpos", nums(m1->qpos0, m1->nq));
+  if (!ctrl.empty()) key->SetAttribute("ctrl", ctrl);
+  const std::string out = print();
+
+  // Check the result against gaitkit's own reading.
+  const MjModelPtr m2 = compile_mujoco_text(out, model.source + " (MJCF)");
+  const MujocoIndex index = index_mujoco_model(m2.get(), model.source + " (MJCF)");
+  const MjDataPtr d(mj_makeData(m2.get()));
+  reset_to_init(m2.get(), d.get(), index);
+  const Eigen::Vector3d com = vec3(d->subtree_com + 3 * index.root_body);
+  const double mass2 = mj_getTotalmass(m2.get());
+  if (std::abs(mass2 - mass) > 1e-9 * mass || (com - robot.com).norm() > 1e-6)
+    throw InputError(model.source + ": MuJoCo reads a mass of " + format_number(mass2) + " kg and a COM at (" +
+                     nums(com) + ") where gaitkit reads " + format_number(mass) + " kg at (" + nums(robot.com) + ")");
+  for (Side side : robot::kSides) {
+    const double z = d->site_xpos[3 * index.sole_site[robot::index(side)] + 2];
+    if (std::abs(z - robot.leveling->sole_z[robot::index(side)]) > 1e-9)
+      throw std::logic_error("mjcf_from_urdf: the " + std::string(robot::to_string(side)) + " sole is at z = " +
+                             format_number(z));
+  }
+  return out;
+}
+
+}  // namespace gaitkit::sim
