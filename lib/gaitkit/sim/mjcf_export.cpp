@@ -50,8 +50,13 @@ std::string quat_text(const Eigen::Quaterniond& rot) {
 Eigen::Vector3d vec3(const mjtNum* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 Eigen::Quaterniond quat(const mjtNum* p) { return Eigen::Quaterniond(p[0], p[1], p[2], p[3]); }
 
-TiXmlElement* add(TiXmlNode* parent, const char* name) {
-  return parent->InsertEndChild(TiXmlElement(name))->ToElement();
+using Attributes = std::initializer_list<std::pair<const char*, std::string>>;
+
+// Appends <name a="v" .../> to parent.
+TiXmlElement* add(TiXmlNode* parent, const char* name, Attributes attributes = {}) {
+  TiXmlElement* e = parent->InsertEndChild(TiXmlElement(name))->ToElement();
+  for (const auto& [a, v] : attributes) e->SetAttribute(a, v);
+  return e;
 }
 
 // --- 1. The URDF MuJoCo reads -----------------------------------------------------------
@@ -89,19 +94,14 @@ std::string mujoco_urdf(const std::string& text, const robot::Model& model, cons
     n = next;
   }
   TiXmlElement mujoco("mujoco");
-  TiXmlElement* compiler = add(&mujoco, "compiler");
-  compiler->SetAttribute("fusestatic", "false");
-  compiler->SetAttribute("inertiafromgeom", "false");
-  compiler->SetAttribute("discardvisual", "false");
+  add(&mujoco, "compiler", {{"fusestatic", "false"}, {"inertiafromgeom", "false"}, {"discardvisual", "false"}});
   root->InsertBeforeChild(root->FirstChild(), mujoco);
   TiXmlElement world("link");
   world.SetAttribute("name", "world");
   root->InsertEndChild(world);
-  TiXmlElement* joint = add(root, "joint");
-  joint->SetAttribute("name", "root");
-  joint->SetAttribute("type", "floating");
-  add(joint, "parent")->SetAttribute("link", "world");
-  add(joint, "child")->SetAttribute("link", model.links[model.root].name);
+  TiXmlElement* joint = add(root, "joint", {{"name", "root"}, {"type", "floating"}});
+  add(joint, "parent", {{"link", "world"}});
+  add(joint, "child", {{"link", model.links[model.root].name}});
   TiXmlPrinter printer;
   doc.Accept(&printer);
   return printer.CStr();
@@ -185,11 +185,11 @@ struct Writer {
     e->SetAttribute("pos", nums(pos));
     e->SetAttribute("quat", quat_text(rot.normalized()));
     if (m->body_mass[b] > 0) {
-      TiXmlElement* in = add(e, "inertial");
-      in->SetAttribute("pos", nums(m->body_ipos + 3 * b, 3));
-      in->SetAttribute("quat", nums(m->body_iquat + 4 * b, 4));
-      in->SetAttribute("mass", format_number(m->body_mass[b]));
-      in->SetAttribute("diaginertia", nums(m->body_inertia + 3 * b, 3));
+      add(e, "inertial",
+          {{"pos", nums(m->body_ipos + 3 * b, 3)},
+           {"quat", nums(m->body_iquat + 4 * b, 4)},
+           {"mass", format_number(m->body_mass[b])},
+           {"diaginertia", nums(m->body_inertia + 3 * b, 3)}});
     }
     for (int j : joints) joint(e, j);
     for (int g = 0; g < m->ngeom; ++g)
@@ -209,10 +209,8 @@ struct Writer {
     const char* name = mj_id2name(m, mjOBJ_JOINT, j);
     if (name) e->SetAttribute("name", name);
     if (m->jnt_type[j] == mjJNT_FREE) {
-      e->SetAttribute("type", "free");
-      e->SetAttribute("limited", "false");
-      e->SetAttribute("damping", "0");
-      e->SetAttribute("armature", "0");
+      for (const auto& [a, v] : Attributes{{"type", "free"}, {"limited", "false"}, {"damping", "0"}, {"armature", "0"}})
+        e->SetAttribute(a, v);
       return;
     }
     if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE)
@@ -235,30 +233,28 @@ struct Writer {
                                                                    {mjGEOM_ELLIPSOID, {"ellipsoid", 3}}};
     const auto t = kTypes.find(m->geom_type[g]);
     if (t == kTypes.end()) return;
-    TiXmlElement* e = add(body, "geom");
-    e->SetAttribute("type", t->second.first);
-    e->SetAttribute("size", nums(m->geom_size + 3 * g, t->second.second));
-    e->SetAttribute("pos", nums(m->geom_pos + 3 * g, 3));
-    e->SetAttribute("quat", nums(m->geom_quat + 4 * g, 4));
+    add(body, "geom",
+        {{"type", t->second.first},
+         {"size", nums(m->geom_size + 3 * g, t->second.second)},
+         {"pos", nums(m->geom_pos + 3 * g, 3)},
+         {"quat", nums(m->geom_quat + 4 * g, 4)}});
   }
 
   void site(TiXmlElement* body, const std::string& name, const Eigen::Isometry3d& pose) {
-    TiXmlElement* e = add(body, "site");
-    e->SetAttribute("name", name);
-    e->SetAttribute("pos", nums(pose.translation()));
-    e->SetAttribute("quat", quat_text(Eigen::Quaterniond(pose.linear())));
+    add(body, "site",
+        {{"name", name}, {"pos", nums(pose.translation())}, {"quat", quat_text(Eigen::Quaterniond(pose.linear()))}});
   }
 
   void sole(TiXmlElement* body, Side side, const FootParts& f) {
     const robot::Foot& foot = robot.foot(side);
     const std::string p = kPrefix[robot::index(side)];
     const double h = opt.sole_thickness;
-    TiXmlElement* g = add(body, "geom");
-    g->SetAttribute("name", p + "_sole");
-    g->SetAttribute("type", "box");
-    g->SetAttribute("size", nums(Eigen::Vector3d(foot.length / 2, foot.width / 2, h / 2)));
-    g->SetAttribute("pos", nums(f.sole_in_sensor * Eigen::Vector3d(foot.center.x(), foot.center.y(), h / 2)));
-    g->SetAttribute("quat", quat_text(Eigen::Quaterniond(f.sole_in_sensor.linear())));
+    add(body, "geom",
+        {{"name", p + "_sole"},
+         {"type", "box"},
+         {"size", nums(Eigen::Vector3d(foot.length / 2, foot.width / 2, h / 2))},
+         {"pos", nums(f.sole_in_sensor * Eigen::Vector3d(foot.center.x(), foot.center.y(), h / 2))},
+         {"quat", quat_text(Eigen::Quaterniond(f.sole_in_sensor.linear()))}});
     site(body, p + "_sensor", Eigen::Isometry3d::Identity());
     site(body, p + "_sole_site", f.sole_in_sensor);
     Eigen::Isometry3d origin = f.sole_in_sensor;
@@ -312,6 +308,94 @@ std::string header_comment(const robot::Model& model, const robot::Robot& robot,
   return c.str();
 }
 
+// <compiler>, <option>, <size>, <custom>, <default>: everything before the bodies.
+void preamble(TiXmlElement* mj, const robot::Robot& robot, const MjcfOptions& opt) {
+  add(mj, "compiler", {{"angle", "radian"}, {"inertiafromgeom", "false"}, {"fusestatic", "false"}});
+  add(mj, "option",
+      {{"timestep", format_number(opt.timestep)},
+       {"gravity", "0 0 " + format_number(-robot.gravity)},
+       {"integrator", "Euler"},
+       {"cone", "pyramidal"}});
+  add(mj, "size", {{"njmax", "1000"}, {"nconmax", "200"}});
+  add(add(mj, "custom"), "text",
+      {{"name", "gaitkit_command"}, {"data", opt.command.empty() ? "gait-robot describe --mjcf" : opt.command}});
+  TiXmlElement* defaults = add(mj, "default");
+  add(defaults, "geom",
+      {{"contype", "0"},
+       {"conaffinity", "1"},
+       {"condim", "3"},
+       {"friction", kFriction},
+       {"solref", kSolref},
+       {"solimp", kSolimp}});
+  add(defaults, "site", {{"size", format_number(kSiteSize)}});
+}
+
+// <equality> for the mimic joints and <actuator>; returns the actuated joints' posture values.
+std::vector<double> actuators(TiXmlElement* mj, const Writer& w) {
+  const mjModel* m = w.m;
+  std::vector<double> ctrl;
+  TiXmlElement* equality = nullptr;
+  TiXmlElement* list = add(mj, "actuator");
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;
+    const std::string name = mj_id2name(m, mjOBJ_JOINT, j);
+    const robot::Joint& uj = w.model.joints[w.model.find_joint(name)];
+    if (uj.mimic) {
+      if (!equality) equality = mj->InsertBeforeChild(list, TiXmlElement("equality"))->ToElement();
+      add(equality, "joint",
+          {{"name", "mimic_" + name},
+           {"joint1", name},
+           {"joint2", uj.mimic->joint},
+           {"polycoef", format_number(uj.mimic->offset) + " " + format_number(uj.mimic->multiplier) + " 0 0 0"}});
+      continue;
+    }
+    TiXmlElement* a = add(list, "position", {{"name", name}, {"joint", name}, {"kp", format_number(w.opt.kp)}});
+    a->SetAttribute("ctrllimited", m->jnt_limited[j] ? "true" : "false");
+    if (m->jnt_limited[j]) a->SetAttribute("ctrlrange", nums(m->jnt_range + 2 * j, 2));
+    a->SetAttribute("forcelimited", uj.effort ? "true" : "false");
+    if (uj.effort) a->SetAttribute("forcerange", format_number(-*uj.effort) + " " + format_number(*uj.effort));
+    ctrl.push_back(w.value(name.c_str()));
+  }
+  return ctrl;
+}
+
+void sensors(TiXmlElement* mj) {
+  TiXmlElement* list = add(mj, "sensor");
+  for (const char* p : kPrefix)
+    for (const char* kind : {"force", "torque"})
+      add(list, kind, {{"name", std::string(p) + "_" + kind}, {"site", std::string(p) + "_sensor"}});
+  for (const auto& [kind, name] : {std::pair{"accelerometer", "imu_acc"}, std::pair{"gyro", "imu_gyro"}})
+    add(list, kind, {{"name", name}, {"site", "imu"}});
+  add(list, "framequat", {{"name", "imu_quat"}, {"objtype", "site"}, {"objname", "imu"}});
+}
+
+std::string print(const TiXmlDocument& doc) {
+  TiXmlPrinter printer;
+  printer.SetIndent("  ");
+  doc.Accept(&printer);
+  return printer.CStr();
+}
+
+// The written model against gaitkit's reading: mass, COM at the keyframe, soles.
+void check(const std::string& mjcf, const robot::Model& model, const robot::Robot& robot) {
+  const std::string source = model.source + " (MJCF)";
+  const MjModelPtr m = compile_mujoco_text(mjcf, source);
+  const MujocoIndex index = index_mujoco_model(m.get(), source);
+  const MjDataPtr d(mj_makeData(m.get()));
+  reset_to_init(m.get(), d.get(), index);
+  const Eigen::Vector3d com = vec3(d->subtree_com + 3 * index.root_body);
+  const double mass = mj_getTotalmass(m.get()), want = model.total_mass();
+  if (std::abs(mass - want) > 1e-9 * want || (com - robot.com).norm() > 1e-6)
+    throw InputError(model.source + ": MuJoCo reads a mass of " + format_number(mass) + " kg and a COM at (" +
+                     nums(com) + ") where gaitkit reads " + format_number(want) + " kg at (" + nums(robot.com) + ")");
+  for (Side side : robot::kSides) {
+    const double z = d->site_xpos[3 * index.sole_site[robot::index(side)] + 2];
+    if (std::abs(z - robot.leveling->sole_z[robot::index(side)]) > 1e-9)
+      throw std::logic_error("mjcf_from_urdf: the " + std::string(robot::to_string(side)) + " sole is at z = " +
+                             format_number(z));
+  }
+}
+
 }  // namespace
 
 std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& model, const robot::Robot& robot,
@@ -345,127 +429,21 @@ std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& mod
 
   TiXmlDocument doc;
   doc.InsertEndChild(TiXmlComment(header_comment(model, robot, opt).c_str()));
-  TiXmlElement* mj = add(&doc, "mujoco");
-  mj->SetAttribute("model", robot.name.empty() ? "robot" : robot.name);
-  TiXmlElement* compiler = add(mj, "compiler");
-  compiler->SetAttribute("angle", "radian");
-  compiler->SetAttribute("inertiafromgeom", "false");
-  compiler->SetAttribute("fusestatic", "false");
-  TiXmlElement* option = add(mj, "option");
-  option->SetAttribute("timestep", format_number(opt.timestep));
-  option->SetAttribute("gravity", "0 0 " + format_number(-robot.gravity));
-  option->SetAttribute("integrator", "Euler");
-  option->SetAttribute("cone", "pyramidal");
-  TiXmlElement* size = add(mj, "size");
-  size->SetAttribute("njmax", "1000");
-  size->SetAttribute("nconmax", "200");
-  TiXmlElement* custom = add(mj, "custom");
-  TiXmlElement* text = add(custom, "text");
-  text->SetAttribute("name", "gaitkit_command");
-  text->SetAttribute("data", opt.command.empty() ? std::string("gait-robot describe --mjcf") : opt.command);
-  TiXmlElement* defaults = add(mj, "default");
-  TiXmlElement* dgeom = add(defaults, "geom");
-  dgeom->SetAttribute("contype", "0");
-  dgeom->SetAttribute("conaffinity", "1");
-  dgeom->SetAttribute("condim", "3");
-  dgeom->SetAttribute("friction", kFriction);
-  dgeom->SetAttribute("solref", kSolref);
-  dgeom->SetAttribute("solimp", kSolimp);
-  add(defaults, "site")->SetAttribute("size", format_number(kSiteSize));
-
+  TiXmlElement* mj = add(&doc, "mujoco", {{"model", robot.name.empty() ? "robot" : robot.name}});
+  preamble(mj, robot, opt);
   TiXmlElement* world = add(mj, "worldbody");
-  TiXmlElement* floor = add(world, "geom");
-  floor->SetAttribute("name", "floor");
-  floor->SetAttribute("type", "plane");
-  floor->SetAttribute("size", "50 50 0.1");
-  floor->SetAttribute("contype", "1");
-  floor->SetAttribute("conaffinity", "0");
+  add(world, "geom",
+      {{"name", "floor"}, {"type", "plane"}, {"size", "50 50 0.1"}, {"contype", "1"}, {"conaffinity", "0"}});
   for (int c : w.children[0]) w.body(world, c);
-
-  // Mimic joints, actuators.
-  std::vector<std::pair<std::string, double>> actuated;  // joint, posture value
-  TiXmlElement* equality = nullptr;
-  TiXmlElement* actuators = add(mj, "actuator");
-  for (int j = 0; j < m0->njnt; ++j) {
-    if (m0->jnt_type[j] != mjJNT_HINGE && m0->jnt_type[j] != mjJNT_SLIDE) continue;
-    const std::string name = mj_id2name(m0.get(), mjOBJ_JOINT, j);
-    const robot::Joint& uj = model.joints[model.find_joint(name)];
-    if (uj.mimic) {
-      if (!equality) equality = mj->InsertBeforeChild(actuators, TiXmlElement("equality"))->ToElement();
-      TiXmlElement* e = add(equality, "joint");
-      e->SetAttribute("name", "mimic_" + name);
-      e->SetAttribute("joint1", name);
-      e->SetAttribute("joint2", uj.mimic->joint);
-      e->SetAttribute("polycoef",
-                      format_number(uj.mimic->offset) + " " + format_number(uj.mimic->multiplier) + " 0 0 0");
-      continue;
-    }
-    TiXmlElement* a = add(actuators, "position");
-    a->SetAttribute("name", name);
-    a->SetAttribute("joint", name);
-    a->SetAttribute("kp", format_number(opt.kp));
-    a->SetAttribute("ctrllimited", m0->jnt_limited[j] ? "true" : "false");
-    if (m0->jnt_limited[j]) a->SetAttribute("ctrlrange", nums(m0->jnt_range + 2 * j, 2));
-    a->SetAttribute("forcelimited", uj.effort ? "true" : "false");
-    if (uj.effort) a->SetAttribute("forcerange", format_number(-*uj.effort) + " " + format_number(*uj.effort));
-    actuated.emplace_back(name, w.value(name.c_str()));
-  }
-
-  TiXmlElement* sensors = add(mj, "sensor");
-  for (Side side : robot::kSides) {
-    const std::string p = kPrefix[robot::index(side)];
-    for (const char* kind : {"force", "torque"}) {
-      TiXmlElement* s = add(sensors, kind);
-      s->SetAttribute("name", p + "_" + kind);
-      s->SetAttribute("site", p + "_sensor");
-    }
-  }
-  TiXmlElement* acc = add(sensors, "accelerometer");
-  acc->SetAttribute("name", "imu_acc");
-  acc->SetAttribute("site", "imu");
-  TiXmlElement* gyro = add(sensors, "gyro");
-  gyro->SetAttribute("name", "imu_gyro");
-  gyro->SetAttribute("site", "imu");
-  TiXmlElement* fq = add(sensors, "framequat");
-  fq->SetAttribute("name", "imu_quat");
-  fq->SetAttribute("objtype", "site");
-  fq->SetAttribute("objname", "imu");
+  const std::vector<double> ctrl = actuators(mj, w);
+  sensors(mj);
 
   // The keyframe: qpos0 of the compiled model (the posture, see the header) and its ctrl.
-  auto print = [&] {
-    TiXmlPrinter printer;
-    printer.SetIndent("  ");
-    doc.Accept(&printer);
-    return std::string(printer.CStr());
-  };
-  const MjModelPtr m1 = compile_mujoco_text(print(), model.source + " (MJCF)");
-  std::string ctrl;
-  for (const auto& [name, v] : actuated) {
-    if (!ctrl.empty()) ctrl += ' ';
-    ctrl += format_number(v);
-  }
-  TiXmlElement* key = add(add(mj, "keyframe"), "key");
-  key->SetAttribute("name", "init");
-  key->SetAttribute("qpos", nums(m1->qpos0, m1->nq));
-  if (!ctrl.empty()) key->SetAttribute("ctrl", ctrl);
-  const std::string out = print();
-
-  // Check the result against gaitkit's own reading.
-  const MjModelPtr m2 = compile_mujoco_text(out, model.source + " (MJCF)");
-  const MujocoIndex index = index_mujoco_model(m2.get(), model.source + " (MJCF)");
-  const MjDataPtr d(mj_makeData(m2.get()));
-  reset_to_init(m2.get(), d.get(), index);
-  const Eigen::Vector3d com = vec3(d->subtree_com + 3 * index.root_body);
-  const double mass2 = mj_getTotalmass(m2.get());
-  if (std::abs(mass2 - mass) > 1e-9 * mass || (com - robot.com).norm() > 1e-6)
-    throw InputError(model.source + ": MuJoCo reads a mass of " + format_number(mass2) + " kg and a COM at (" +
-                     nums(com) + ") where gaitkit reads " + format_number(mass) + " kg at (" + nums(robot.com) + ")");
-  for (Side side : robot::kSides) {
-    const double z = d->site_xpos[3 * index.sole_site[robot::index(side)] + 2];
-    if (std::abs(z - robot.leveling->sole_z[robot::index(side)]) > 1e-9)
-      throw std::logic_error("mjcf_from_urdf: the " + std::string(robot::to_string(side)) + " sole is at z = " +
-                             format_number(z));
-  }
+  const MjModelPtr m1 = compile_mujoco_text(print(doc), model.source + " (MJCF)");
+  TiXmlElement* key = add(add(mj, "keyframe"), "key", {{"name", "init"}, {"qpos", nums(m1->qpos0, m1->nq)}});
+  if (!ctrl.empty()) key->SetAttribute("ctrl", nums(ctrl.data(), static_cast<int>(ctrl.size())));
+  const std::string out = print(doc);
+  check(out, model, robot);
   return out;
 }
 
