@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/json.h"
 #include "gaitkit/io/text.h"
 
 namespace gaitkit::sim {
@@ -145,38 +146,41 @@ void reset_to_init(const mjModel* m, mjData* d, const MujocoIndex& index) {
   mj_forward(m, d);
 }
 
+std::string with_terrain(const std::string& mjcf, const std::string& path, const std::vector<TerrainBox>& terrain) {
+  TiXmlDocument doc;
+  doc.Parse(mjcf.c_str());
+  if (doc.Error()) throw InputError(path + ": " + doc.ErrorDesc());
+  TiXmlElement* root = doc.RootElement();
+  TiXmlElement* world = root ? root->FirstChildElement("worldbody") : nullptr;
+  if (!world) throw InputError(path + ": no <worldbody> to add the terrain boxes to");
+  const TiXmlElement* floor = nullptr;
+  for (const TiXmlElement* g = world->FirstChildElement("geom"); g; g = g->NextSiblingElement("geom"))
+    if (const char* n = g->Attribute("name"); n && std::string(n) == "floor") floor = g;
+  if (!floor) throw InputError(path + ": no geom named 'floor' in <worldbody>");
+  for (const TerrainBox& b : terrain) {
+    TiXmlElement geom("geom");
+    geom.SetAttribute("name", b.name);
+    geom.SetAttribute("type", "box");
+    geom.SetAttribute("pos", triple(b.center));
+    geom.SetAttribute("size", triple(b.half_size));
+    geom.SetAttribute("quat", format_number(std::cos(b.yaw / 2)) + " 0 0 " + format_number(std::sin(b.yaw / 2)));
+    for (const char* a : {"contype", "conaffinity", "condim", "friction", "solref", "solimp", "priority"})
+      if (const char* v = floor->Attribute(a)) geom.SetAttribute(a, v);
+    world->InsertEndChild(geom);
+  }
+  TiXmlPrinter printer;
+  doc.Accept(&printer);
+  return printer.CStr();
+}
+
 MujocoModel load_mujoco_model(const std::string& path, const std::vector<TerrainBox>& terrain) {
   MujocoModel out;
   out.source = path;
   char error[1024] = "";
-  mjModel* plain = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  mjModel* plain = mj_loadXML(path.c_str(), nullptr, error, sizeof error);  // MuJoCo's words for a bad file
   if (!plain) throw InputError(path + ": MuJoCo: " + one_line(error));
   out.model.reset(plain);
-  if (!terrain.empty()) {
-    TiXmlDocument doc;
-    if (!doc.LoadFile(path.c_str())) throw InputError(path + ": " + doc.ErrorDesc());
-    TiXmlElement* root = doc.RootElement();
-    TiXmlElement* world = root ? root->FirstChildElement("worldbody") : nullptr;
-    if (!world) throw InputError(path + ": no <worldbody> to add the terrain boxes to");
-    const TiXmlElement* floor = nullptr;
-    for (const TiXmlElement* g = world->FirstChildElement("geom"); g; g = g->NextSiblingElement("geom"))
-      if (const char* n = g->Attribute("name"); n && std::string(n) == "floor") floor = g;
-    if (!floor) throw InputError(path + ": no geom named 'floor' in <worldbody>");
-    for (const TerrainBox& b : terrain) {
-      TiXmlElement geom("geom");
-      geom.SetAttribute("name", b.name);
-      geom.SetAttribute("type", "box");
-      geom.SetAttribute("pos", triple(b.center));
-      geom.SetAttribute("size", triple(b.half_size));
-      geom.SetAttribute("quat", format_number(std::cos(b.yaw / 2)) + " 0 0 " + format_number(std::sin(b.yaw / 2)));
-      for (const char* a : {"contype", "conaffinity", "condim", "friction", "solref", "solimp", "priority"})
-        if (const char* v = floor->Attribute(a)) geom.SetAttribute(a, v);
-      world->InsertEndChild(geom);
-    }
-    TiXmlPrinter printer;
-    doc.Accept(&printer);
-    out.model = compile_mujoco_text(printer.CStr(), path);
-  }
+  if (!terrain.empty()) out.model = compile_mujoco_text(with_terrain(io::read_text(path), path, terrain), path);
   out.index = index_mujoco_model(out.model.get(), path);
   return out;
 }

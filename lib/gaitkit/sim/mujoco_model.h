@@ -111,6 +111,11 @@ struct MujocoModel {
 /// Compiles an MJCF file, with `terrain` added to its worldbody, and resolves the index.
 MujocoModel load_mujoco_model(const std::string& path, const std::vector<TerrainBox>& terrain = {});
 
+/// The MJCF text with `terrain` appended to its <worldbody> as box geoms that take the
+/// contact attributes of the geom named "floor". InputError "<path>: ..." for text that is not
+/// XML or has no <worldbody> or floor geom.
+std::string with_terrain(const std::string& mjcf, const std::string& path, const std::vector<TerrainBox>& terrain);
+
 /// Compiles MJCF (or URDF) text; `path` names it in messages and gives the directory that
 /// relative asset paths are resolved from. InputError "<path>: MuJoCo: <message>".
 MjModelPtr compile_mujoco_text(const std::string& text, const std::string& path);
