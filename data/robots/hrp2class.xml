@@ -7,8 +7,9 @@
   Contract (lib/gaitkit/sim/mjcf_export.h; rf = right foot, lf = left foot):
   - free joint 'root' on the root link 'waist'. qpos0 is the posture 'walk' of the robot document,
     leveled as gait-robot levels it (soles on z = 0, foot origins' midpoint at x = y = 0): bodies written at
-    the posture, joint ref = posture value, so qpos is the URDF joint angle. Keyframe 'init' = qpos0 with ctrl = the posture (reset with
-    mj_resetDataKeyframe; mj_resetData leaves ctrl = 0 and the actuators pull every joint to 0).
+    the posture, joint ref = posture value, so qpos is the URDF joint angle.
+  - keyframe 'init' = qpos0 with ctrl = the posture: reset with mj_resetDataKeyframe (mj_resetData
+    leaves ctrl = 0 and the actuators pull every joint to 0).
   - sole boxes 'rf_sole' (0.24 x 0.14 m) and 'lf_sole' (0.24 x 0.14 m), 0.02 m thick,
     bottom face on the sole plane, massless, on the F/T sensor link bodies (below the sensors):
     'r_foot_ft_sensor', 'l_foot_ft_sensor'.

@@ -275,8 +275,9 @@ std::string header_comment(const robot::Model& model, const robot::Robot& robot,
     << "  - free joint 'root' on the root link '" << model.links[model.root].name << "'. qpos0 is the posture '"
     << robot.posture.name << "' of the robot document,\n"
     << "    leveled as gait-robot levels it (soles on z = 0, foot origins' midpoint at x = y = 0): bodies written at\n"
-    << "    the posture, joint ref = posture value, so qpos is the URDF joint angle. Keyframe 'init' = qpos0 with ctrl = the posture (reset with\n"
-    << "    mj_resetDataKeyframe; mj_resetData leaves ctrl = 0 and the actuators pull every joint to 0).\n"
+    << "    the posture, joint ref = posture value, so qpos is the URDF joint angle.\n"
+    << "  - keyframe 'init' = qpos0 with ctrl = the posture: reset with mj_resetDataKeyframe (mj_resetData\n"
+    << "    leaves ctrl = 0 and the actuators pull every joint to 0).\n"
     << "  - sole boxes 'rf_sole' (" << R.length << " x " << R.width << " m) and 'lf_sole' (" << L.length << " x " << L.width
     << " m), " << opt.sole_thickness << " m thick,\n"
     << "    bottom face on the sole plane, massless, on the F/T sensor link bodies (below the sensors):\n"
