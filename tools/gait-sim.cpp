@@ -11,6 +11,8 @@
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/lipm_plant.h"
+#include "gaitkit/sim/mujoco_plant.h"
 #include "gaitkit/sim/sweep.h"
 
 namespace {
@@ -81,10 +83,14 @@ struct Common {
 // gait-sim run: one walk, an optional push -> log CSV + sidecar, summary.
 struct RunCommand {
   Common c;
-  std::string push_file, log_out, summary_out;
+  std::string push_file, log_out, summary_out, plant = "lipm", model;
 
   void add(CLI::App* app) {
     c.add(app, false);
+    app->add_option("--plant", plant, "what the controller runs on: lipm (the LIPM it assumes) or mujoco (the multibody model)")
+        ->check(CLI::IsMember({"lipm", "mujoco"}))
+        ->capture_default_str();
+    app->add_option("--model", model, "MuJoCo model of the robot (gait-robot describe --mjcf), with --plant mujoco");
     app->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
     app->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
     app->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
@@ -107,8 +113,20 @@ struct RunCommand {
       log = std::make_unique<io::OutputFile>(log_out);
       csv = std::make_unique<io::CsvWriter>(*log, sim::log_header());
     }
+    if ((plant == "mujoco") != !model.empty())
+      throw InputError(plant == "mujoco" ? "--plant mujoco: give the robot's model with --model"
+                                         : "--model: only with --plant mujoco");
+    sim::ClosedLoop loop(walk, robot, cfg);
+    std::unique_ptr<sim::Plant> body;
+    if (plant == "mujoco") {
+      sim::MujocoPlantOptions mo;
+      if (push) mo.push_height = push->height;
+      body = std::make_unique<sim::MujocoPlant>(robot, model, walk, cfg.dt, cfg.sensors, mo);
+    } else {
+      body = std::make_unique<sim::LipmPlant>(robot, cfg.dt, cfg.sensors);
+    }
     const sim::SimResult res =
-        sim::simulate(walk, robot, push, cfg, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
+        loop.run(*body, push, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
     std::unique_ptr<io::OutputFile> meta, summary;
     if (log && !log->is_stdout()) {
       meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");

@@ -77,7 +77,10 @@ void ClosedLoop::reset(Plant& plant) {
   support_version_ = 0;
   res_ = SimResult{};
   res_.poles = poles_;
+  res_.plant = plant.name();
   peak_zmp_dev2_ = 0;
+  tracking_sum2_ = 0;
+  zmp_inside_ = 0;
   tk_ = Tick{};
   plant.reset(walk_, plan_);
 }
@@ -97,9 +100,13 @@ SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, cons
     actuate(plant, t, F);
     log(plant, t, F, sink);
     res_.ticks = k + 1;
-    if (judge(t, k + 1 == n_ticks)) break;
+    if (judge(plant, t, k + 1 == n_ticks)) break;
   }
   res_.final_walk = walk_;
+  if (res_.ticks > 0) {
+    res_.com_tracking_rms = std::sqrt(tracking_sum2_ / double(res_.ticks));
+    res_.zmp_inside_support_fraction = double(zmp_inside_) / double(res_.ticks);
+  }
   if (!res_.fall_time) {
     const auto& x = plant.truth().x;
     const auto& v = plant.truth().v;
@@ -271,10 +278,19 @@ void ClosedLoop::log(const Plant& plant, double t, const Eigen::Vector3d& push, 
   if (sink) sink(tk_);
   const double zmp_dev2 = sq(now_.p_real(0) - id.axis[0].p) + sq(now_.p_real(1) - id.axis[1].p);
   if (zmp_dev2 > peak_zmp_dev2_) peak_zmp_dev2_ = zmp_dev2, res_.peak_zmp_deviation = std::sqrt(zmp_dev2);
+  const double track2 = sq(tk_.x_dis[0]) + sq(tk_.x_dis[1]);  // the estimate against the plan
+  tracking_sum2_ += track2;
+  res_.com_tracking_max = std::max(res_.com_tracking_max, std::sqrt(track2));
+  if (polygon_.contains(now_.p_meas, 1e-9)) ++zmp_inside_;
 }
 
-// --- judge: a fall, from the ground truth at t
-bool ClosedLoop::judge(double t, bool last_tick) {
+// --- judge: a fall, from the plant and the ground truth at t
+bool ClosedLoop::judge(const Plant& plant, double t, bool last_tick) {
+  if (const auto why = plant.fallen()) {  // a physical fall the plant can tell
+    res_.fall_time = t;
+    res_.fall_reason = *why;
+    return true;
+  }
   const double cog_dev = std::sqrt(sq(tk_.x[0] - now_.ideal.axis[0].x) + sq(tk_.x[1] - now_.ideal.axis[1].x));
   res_.peak_cog_deviation = std::max(res_.peak_cog_deviation, cog_dev);
   if (cog_dev > cfg_.fall_distance) {

@@ -86,6 +86,11 @@ struct SimResult {
   std::size_t ticks = 0;
   control::Poles poles;
   plan::Footsteps final_walk;
+  std::string plant;                  ///< Plant::name()
+  /// The robot's COG estimate against the current plan over the run, m.
+  double com_tracking_rms = 0, com_tracking_max = 0;
+  /// Share of the ticks whose measured ZMP lies inside the support polygon of the feet in contact.
+  double zmp_inside_support_fraction = 0;
 };
 
 using TickSink = std::function<void(const Tick&)>;
@@ -114,7 +119,7 @@ class ClosedLoop {
   void feedback();
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
   void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
-  bool judge(double t, bool last_tick);
+  bool judge(const Plant& plant, double t, bool last_tick);
 
   // set-up
   plan::Footsteps walk0_;
@@ -142,6 +147,8 @@ class ClosedLoop {
   std::array<Eigen::Vector3d, 2> sensor_{};    ///< F/T sensor positions of the feet on the ground
   SimResult res_;
   double peak_zmp_dev2_ = 0;
+  double tracking_sum2_ = 0;
+  std::size_t zmp_inside_ = 0;
 
   // the tick's working values, phase to phase
   struct Now {

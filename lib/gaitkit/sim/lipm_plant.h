@@ -25,6 +25,7 @@ class LipmPlant final : public Plant {
   const SensorReadings& measure(const Eigen::Vector3d& push) override;
   void advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) override;
   const GroundTruth& truth() const override { return truth_; }
+  const char* name() const override { return "lipm"; }
 
  private:
   void update_support(std::size_t segment);

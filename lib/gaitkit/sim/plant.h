@@ -13,6 +13,8 @@
 //   advance(cmd, F(t)) the period [t, t + dt) under the command and F(t) held
 #include <Eigen/Core>
 #include <array>
+#include <optional>
+#include <string>
 
 #include "gaitkit/lipm/polynomial.h"
 #include "gaitkit/plan/footsteps.h"
@@ -51,6 +53,11 @@ class Plant {
   /// Advances by one control period under the command, `push` held over the period.
   virtual void advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) = 0;
   virtual const GroundTruth& truth() const = 0;
+  /// "lipm", "mujoco": for the summary and the sidecar.
+  virtual const char* name() const = 0;
+  /// A physical fall the plant can tell (a multibody robot: a body other than the soles on
+  /// the ground), as a reason; the LIPM cannot fall physically.
+  virtual std::optional<std::string> fallen() const { return std::nullopt; }
 };
 
 }  // namespace gaitkit::sim

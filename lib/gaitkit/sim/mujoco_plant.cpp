@@ -1,0 +1,332 @@
+#include "gaitkit/sim/mujoco_plant.h"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "gaitkit/io/error.h"
+#include "gaitkit/sim/contact.h"
+
+namespace gaitkit::sim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::array<const char*, 2> kFootSite{"rf_foot_origin", "lf_foot_origin"};  // by robot::index(Side)
+
+Eigen::Vector3d vec3(const mjtNum* p) { return {p[0], p[1], p[2]}; }
+Eigen::Matrix3d mat3(const mjtNum* p) {
+  Eigen::Matrix3d r;
+  r << p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8];
+  return r;
+}
+// Orientation error (world axes) taking R to Rd: 1/2 sum_i r_i x rd_i (small-angle exact).
+Eigen::Vector3d rotation_error(const Eigen::Matrix3d& R, const Eigen::Matrix3d& Rd) {
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) e += R.col(i).cross(Rd.col(i));
+  return 0.5 * e;
+}
+Eigen::Matrix3d yaw_matrix(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+// Smooth 0 -> 1 with zero velocity at both ends (cycloid profile).
+double blend(double u) { return u - std::sin(2 * kPi * u) / (2 * kPi); }
+
+}  // namespace
+
+struct MujocoPlant::Impl {
+  const robot::Robot& robot;
+  MujocoModel mm;
+  MjDataPtr d, ik, est;
+  double dt;
+  SensorSetup setup;
+  SensorNoise noise;
+  MujocoPlantOptions opt;
+  const plan::Footsteps* walk = nullptr;
+  const plan::Plan* plan = nullptr;
+  std::size_t k = 0;
+  std::array<int, 2> foot_site{-1, -1};
+  std::vector<int> dofs;            ///< IK variables: the free joint and the leg joints' dofs
+  std::vector<int> leg_actuators;   ///< actuators driven by the IK
+  std::vector<int> leg_qpos;        ///< their joints' qpos addresses
+  // the reference COG (the LIPM under the commanded ZMP)
+  std::array<double, 2> xr{}, vr{};
+  lipm::ExactStep step;
+  // swing state per side
+  struct Swing {
+    int target = -1;  ///< step being swung to, -1 in contact
+    Eigen::Vector3d from = Eigen::Vector3d::Zero(), cmd = Eigen::Vector3d::Zero();
+    double from_yaw = 0, cmd_yaw = 0, t0 = 0;
+    bool restart = false;
+  };
+  std::array<Swing, 2> swing;
+  double pelvis_z0 = 0;
+  std::array<double, 2> est_prev{}, x_prev{}, v_prev{};
+  int anchor = 0;                                     ///< foot the COG estimate is relative to
+  Eigen::Vector3d anchor_pos = Eigen::Vector3d::Zero();  ///< its estimated world position
+  bool first = true;
+
+  Impl(const robot::Robot& r, MujocoModel m, double dt_, const SensorSetup& s, const MujocoPlantOptions& o)
+      : robot(r), mm(std::move(m)), dt(dt_), setup(s), noise(s, dt_), opt(o) {
+    const mjModel* M = mm.model.get();
+    if (std::abs(M->opt.timestep - dt) > 1e-12)
+      throw InputError(mm.source + ": the model's timestep " + std::to_string(M->opt.timestep) +
+                       " s differs from the control period " + std::to_string(dt) + " s");
+    d = mm.make_data();
+    ik = mm.make_data();
+    est = mm.make_data();
+    for (int sd = 0; sd < 2; ++sd) {
+      foot_site[sd] = mj_name2id(M, mjOBJ_SITE, kFootSite[sd]);
+      if (foot_site[sd] < 0) throw InputError(mm.source + ": no site named '" + kFootSite[sd] + "'");
+    }
+    // the leg joints: those on the chains from the root body to the sole bodies
+    std::vector<bool> on_leg(std::size_t(M->nbody), false);
+    for (int sd = 0; sd < 2; ++sd)
+      for (int b = mm.index.sensor_body[sd]; b > mm.index.root_body; b = M->body_parentid[b]) on_leg[std::size_t(b)] = true;
+    for (int i = 0; i < 6; ++i) dofs.push_back(mm.index.root_qvel + i);
+    for (const auto& [name, a] : mm.index.actuators) {
+      if (!on_leg[std::size_t(M->jnt_bodyid[a.joint])]) continue;
+      dofs.push_back(a.qvel);
+      leg_actuators.push_back(a.actuator);
+      leg_qpos.push_back(a.qpos);
+    }
+  }
+
+  const plan::Segment& segment_at(double t) const {
+    return plan->segments()[plan->segment_at(std::min(t, plan->t_end()))];
+  }
+
+  // Foot targets (position of the foot origin, yaw) at time t.
+  void foot_targets(double t, std::array<Eigen::Vector3d, 2>& pos, std::array<double, 2>& yaw) {
+    const std::size_t si = plan->segment_at(std::min(t, plan->t_end()));
+    const plan::Segment& seg = plan->segments()[si];
+    const auto on = feet_by_side(*walk, feet_in_contact(seg, si, walk->steps.size()));
+    for (int sd = 0; sd < 2; ++sd) {
+      Swing& s = swing[std::size_t(sd)];
+      if (on[sd]) {
+        s.target = -1;
+        s.cmd = on[sd]->position;
+        s.cmd_yaw = on[sd]->yaw;
+      } else {  // SS on step i: this foot swings from step i-1 to step i+1
+        const int i = seg.spec.step, to = i + 1;
+        if (s.target != to) {
+          s.target = to;
+          s.from = walk->steps[std::size_t(i - 1)].position;
+          s.from_yaw = walk->steps[std::size_t(i - 1)].yaw;
+          s.t0 = seg.t_start;
+        } else if (s.restart) {  // a re-plan: the rest of the swing from where the foot is
+          s.from = s.cmd;
+          s.from_yaw = s.cmd_yaw;
+          s.t0 = t;
+        }
+        const plan::Step& goal = walk->steps[std::size_t(to)];
+        const double u = std::clamp((t - s.t0) / std::max(seg.t_end() - s.t0, 1e-9), 0.0, 1.0);
+        const double h = blend(u);
+        s.cmd = s.from + h * (goal.position - s.from);
+        s.cmd.z() += opt.swing_height * 0.5 * (1 - std::cos(2 * kPi * u));
+        s.cmd_yaw = s.from_yaw + h * (goal.yaw - s.from_yaw);
+      }
+      s.restart = false;
+      pos[sd] = s.cmd;
+      yaw[sd] = s.cmd_yaw;
+    }
+  }
+
+  // Damped least squares on the IK data: COG, both feet, pelvis orientation.
+  void solve_ik(const Eigen::Vector3d& com, const std::array<Eigen::Vector3d, 2>& foot,
+                const std::array<double, 2>& yaw, int iterations) {
+    const mjModel* M = mm.model.get();
+    mjData* D = ik.get();
+    const int nv = M->nv, n = int(dofs.size());
+    std::vector<mjtNum> jp(3 * static_cast<std::size_t>(nv)), jr(3 * static_cast<std::size_t>(nv));
+    Eigen::MatrixXd J(18, n);
+    Eigen::VectorXd e(18);
+    std::vector<mjtNum> dq(static_cast<std::size_t>(nv));
+    const Eigen::Matrix3d pelvis_goal = yaw_matrix(0.5 * (yaw[0] + yaw[1]));
+    for (int it = 0; it < iterations; ++it) {
+      mj_kinematics(M, D);
+      mj_comPos(M, D);
+      auto put = [&](int row, const std::vector<mjtNum>& jac, double w) {
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < n; ++c) J(row + r, c) = w * jac[std::size_t(r * nv + dofs[std::size_t(c)])];
+      };
+      mj_jacSubtreeCom(M, D, jp.data(), mm.index.root_body);
+      put(0, jp, 1.0);
+      e.segment<3>(0) = com - vec3(D->subtree_com + 3 * mm.index.root_body);
+      for (int sd = 0; sd < 2; ++sd) {
+        mj_jacSite(M, D, jp.data(), jr.data(), foot_site[sd]);
+        put(3 + 6 * sd, jp, 1.0);
+        put(6 + 6 * sd, jr, 1.0);
+        e.segment<3>(3 + 6 * sd) = foot[sd] - vec3(D->site_xpos + 3 * foot_site[sd]);
+        e.segment<3>(6 + 6 * sd) = rotation_error(mat3(D->site_xmat + 9 * foot_site[sd]), yaw_matrix(yaw[sd]));
+      }
+      mj_jacBody(M, D, nullptr, jr.data(), mm.index.root_body);
+      put(15, jr, 0.3);
+      e.segment<3>(15) = 0.3 * rotation_error(mat3(D->xmat + 9 * mm.index.root_body), pelvis_goal);
+      const Eigen::MatrixXd A = J * J.transpose() + opt.ik_damping * Eigen::MatrixXd::Identity(18, 18);
+      const Eigen::VectorXd x = J.transpose() * A.ldlt().solve(e);
+      std::fill(dq.begin(), dq.end(), 0.0);
+      for (int c = 0; c < n; ++c) dq[std::size_t(dofs[std::size_t(c)])] = x(c);
+      mj_integratePos(M, D->qpos, dq.data(), 1.0);
+    }
+  }
+
+  void command_joints() {
+    for (std::size_t j = 0; j < leg_actuators.size(); ++j) d->ctrl[leg_actuators[j]] = ik->qpos[leg_qpos[j]];
+  }
+
+  // The COG estimate: forward kinematics from the encoders and the IMU orientation, relative
+  // to the first foot in contact, which stands where the walk put it.
+  std::array<double, 2> estimate_com(double t) {
+    const mjModel* M = mm.model.get();
+    mjData* E = est.get();
+    for (int i = 0; i < M->nq; ++i) E->qpos[i] = d->qpos[i];
+    // the base orientation from the IMU: the IMU site's orientation relative to the base,
+    // from the encoders (base at identity), then the base turned so that the site has the
+    // orientation the IMU reads
+    const int rq = mm.index.root_qpos;
+    E->qpos[rq + 0] = E->qpos[rq + 1] = E->qpos[rq + 2] = 0;
+    E->qpos[rq + 3] = 1, E->qpos[rq + 4] = E->qpos[rq + 5] = E->qpos[rq + 6] = 0;
+    mj_kinematics(M, E);
+    const Eigen::Quaterniond q_site_in_base(mat3(E->site_xmat + 9 * mm.index.imu_site));
+    const Eigen::Quaterniond q_base = imu_orientation(M, d.get(), mm.index) * q_site_in_base.conjugate();
+    E->qpos[rq + 3] = q_base.w(), E->qpos[rq + 4] = q_base.x(), E->qpos[rq + 5] = q_base.y(), E->qpos[rq + 6] = q_base.z();
+    mj_kinematics(M, E);
+    mj_comPos(M, E);
+    // leg odometry: relative to the anchor foot while the walk has it on the ground; when it
+    // lifts, the other foot becomes the anchor where the kinematics put it
+    const std::size_t si = plan->segment_at(std::min(t, plan->t_end()));
+    const auto on = feet_by_side(*walk, feet_in_contact(plan->segments()[si], si, walk->steps.size()));
+    auto site = [&](int side) { return vec3(E->site_xpos + 3 * foot_site[side]); };
+    if (!on[std::size_t(anchor)]) {
+      const int other = 1 - anchor;
+      anchor_pos += site(other) - site(anchor);
+      anchor = other;
+    }
+    const Eigen::Vector3d c = anchor_pos + vec3(E->subtree_com + 3 * mm.index.root_body) - site(anchor);
+    return {c.x(), c.y()};
+  }
+};
+
+MujocoPlant::MujocoPlant(const robot::Robot& robot, const std::string& model_path, const plan::Footsteps& walk,
+                         double dt, const SensorSetup& sensors, const MujocoPlantOptions& opt)
+    : impl_(std::make_unique<Impl>(robot, load_mujoco_model(model_path, terrain_for_walk(walk, robot)), dt, sensors,
+                                   opt)) {}
+
+MujocoPlant::~MujocoPlant() = default;
+
+const mjModel* MujocoPlant::model() const { return impl_->mm.model.get(); }
+const mjData* MujocoPlant::data() const { return impl_->d.get(); }
+
+void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
+  Impl& s = *impl_;
+  const mjModel* M = s.mm.model.get();
+  s.walk = &walk;
+  s.plan = &plan;
+  s.noise = SensorNoise(s.setup, s.dt);
+  s.k = 0;
+  s.swing = {};
+  reset_to_init(M, s.d.get(), s.mm.index);
+  reset_to_init(M, s.ik.get(), s.mm.index);
+  // the robot placed on the walk's initial feet with its COG on the plan's start
+  const plan::PlanState p0 = plan.at(0);
+  std::array<Eigen::Vector3d, 2> foot;
+  std::array<double, 2> yaw{};
+  s.foot_targets(0.0, foot, yaw);
+  s.solve_ik(Eigen::Vector3d(p0.axis[0].x, p0.axis[1].x, p0.com_z), foot, yaw, 60);
+  for (int i = 0; i < M->nq; ++i) s.d->qpos[i] = s.ik->qpos[i];
+  for (int i = 0; i < M->nv; ++i) s.d->qvel[i] = 0;
+  s.command_joints();
+  mj_forward(M, s.d.get());
+  for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
+  s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
+  s.anchor = 0;  // the right foot, where the walk puts it
+  s.anchor_pos = foot[0];
+  s.first = true;
+  truth_ = {};
+  for (int a = 0; a < 2; ++a) truth_.zmp[a] = p0.axis[a].p;
+}
+
+void MujocoPlant::follow(const plan::Footsteps& walk, const plan::Plan& plan) {
+  impl_->walk = &walk;
+  impl_->plan = &plan;
+  for (auto& s : impl_->swing) s.restart = s.target >= 0;
+}
+
+const SensorReadings& MujocoPlant::measure(const Eigen::Vector3d& push) {
+  (void)push;  // acting through xfrc_applied in advance(); the sensors see its effect
+  Impl& s = *impl_;
+  const mjModel* M = s.mm.model.get();
+  const mjData* D = s.d.get();
+  const double t = double(s.k) * s.dt;
+  mj_subtreeVel(M, s.d.get());
+  for (int a = 0; a < 2; ++a) {
+    truth_.x[a] = D->subtree_com[3 * s.mm.index.root_body + a];
+    truth_.v[a] = D->subtree_linvel[3 * s.mm.index.root_body + a];
+    truth_.a[a] = s.first ? 0.0 : (truth_.v[a] - s.v_prev[a]) / s.dt;
+    s.v_prev[a] = truth_.v[a];
+  }
+  s.noise.measure(ft_wrench(M, D, s.mm.index, robot::Side::Right), ft_wrench(M, D, s.mm.index, robot::Side::Left),
+                  imu_acceleration(M, D, s.mm.index), readings_);
+  const std::array<double, 2> c = s.estimate_com(t);
+  for (int a = 0; a < 2; ++a) {
+    readings_.com[a] = c[a];
+    readings_.com_velocity[a] = s.first ? 0.0 : (c[a] - s.est_prev[a]) / s.dt;
+    s.est_prev[a] = c[a];
+  }
+  s.first = false;
+  return readings_;
+}
+
+void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
+  Impl& s = *impl_;
+  const mjModel* M = s.mm.model.get();
+  mjData* D = s.d.get();
+  const double t = double(s.k) * s.dt;
+  // the reference COG: the LIPM under the commanded ZMP over the period (13)
+  const plan::Segment& seg = s.segment_at(t);
+  const double w = seg.spec.omega;
+  if (s.step.omega() != w) s.step = lipm::ExactStep(w, s.dt);
+  for (int a = 0; a < 2; ++a) {
+    lipm::Poly zp;
+    if (cmd.held) zp.c[0] = cmd.p[a]; else zp = cmd.over_period[a];
+    const lipm::AxisState e = s.step(zp, s.xr[a], s.vr[a]);
+    s.xr[a] = e.x, s.vr[a] = e.v;
+  }
+  const double t1 = t + s.dt;
+  const plan::PlanState ideal = s.plan->at(std::min(t1, s.plan->t_end()));
+  std::array<Eigen::Vector3d, 2> foot;
+  std::array<double, 2> yaw{};
+  s.foot_targets(t1, foot, yaw);
+  // COG tracking: the IK target leads the reference by the gain times the robot's lag behind
+  // it (the position actuators' stiffness leaves a steady error under load)
+  Eigen::Vector3d com_target(s.xr[0], s.xr[1], ideal.com_z);
+  for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
+  s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations);
+  s.command_joints();
+  // the push on the root body, at the push height
+  const int rb = s.mm.index.root_body;
+  const Eigen::Vector3d at = s.opt.push_height > 0
+                                 ? Eigen::Vector3d(D->xipos[3 * rb], D->xipos[3 * rb + 1], s.opt.push_height)
+                                 : vec3(D->xipos + 3 * rb);
+  const Eigen::Vector3d moment = (at - vec3(D->xipos + 3 * rb)).cross(push);
+  for (int i = 0; i < 3; ++i) D->xfrc_applied[6 * rb + i] = push(i), D->xfrc_applied[6 * rb + 3 + i] = moment(i);
+  mj_step(M, D);
+  mj_forward(M, D);  // kinematics and sensors of the new state
+  const FloorContacts fc = floor_contacts(M, D, s.mm.index);
+  if (fc.total.points > 0 && fc.total.force.z() > 0)
+    for (int a = 0; a < 2; ++a) truth_.zmp[a] = fc.total.cop(a);
+  ++s.k;
+}
+
+std::optional<std::string> MujocoPlant::fallen() const {
+  const Impl& s = *impl_;
+  const mjData* D = s.d.get();
+  if (D->xpos[3 * s.mm.index.root_body + 2] < s.pelvis_z0 - 0.15) return "pelvis-drop";
+  if (floor_contacts(s.mm.model.get(), D, s.mm.index).other_points > 0) return "body-contact";
+  return std::nullopt;
+}
+
+}  // namespace gaitkit::sim

@@ -1,0 +1,73 @@
+#pragma once
+// The multibody plant: the robot's MuJoCo model (mujoco_model.h, written by `gait-robot
+// describe --mjcf`) with real contact, F/T and IMU sensors, realising the controller's ZMP
+// command and walk.
+//
+// How the robot realises the command (each control period):
+//   reference COG  the LIPM driven by the commanded ZMP (the model ZMP): x_r'' = w^2 (x_r - p_cmd),
+//                  integrated exactly over the period (13) from its own state; its height is the
+//                  walk's COG height (com_z of the plan) at t;
+//   feet           a foot in contact stays where the walk put it; a swinging foot moves from where
+//                  it lifted off to its step's position over the single support (horizontal:
+//                  a smooth cycloid-like blend, vertical: a sine arch of `swing_height`),
+//                  landing flat; after a re-plan the rest of the swing starts again from where
+//                  the foot is, towards the new position, in the time that is left;
+//   whole-body IK  damped least squares on MuJoCo's Jacobians over the floating base and the leg
+//                  joints: the COG (mj_jacSubtreeCom), both foot origins with their yaw (sites
+//                  rf_/lf_foot_origin), the pelvis upright with the mean yaw of the feet; the
+//                  joint solution is the position actuators' target (arms and torso held at the
+//                  posture);
+//   sensors        ft_wrench and imu_acceleration of mujoco_model.h with gaitkit's noise, bias and
+//                  delay; the COG estimate from the joint encoders and the IMU orientation
+//                  (forward kinematics relative to a foot on the ground: leg odometry from the
+//                  first foot, which stands where the walk says, from foot to foot),
+//                  its velocity by differences.
+// A push acts at the root body at the push height (xfrc_applied, with the moment of the
+// offset). Ground truth for the log: the subtree COM of the root body and its velocity, the
+// centre of pressure of the floor contacts. A physical fall (pelvis 0.15 m below its start,
+// or a contact of a body other than the soles) is reported through fallen().
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "gaitkit/lipm/segment.h"
+#include "gaitkit/robot/robot.h"
+#include "gaitkit/sim/mujoco_model.h"
+#include "gaitkit/sim/plant.h"
+
+namespace gaitkit::sim {
+
+struct MujocoPlantOptions {
+  double swing_height = 0.05;  ///< m, apex of the swing arch
+  int ik_iterations = 2;       ///< DLS iterations per control period (warm-started)
+  double ik_damping = 1e-3;    ///< DLS damping lambda^2
+  double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
+  double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
+};
+
+class MujocoPlant final : public Plant {
+ public:
+  /// Loads the model (InputError "<model>: MuJoCo: ..." when it does not compile) with terrain
+  /// boxes under the elevated steps of `walk`.
+  MujocoPlant(const robot::Robot& robot, const std::string& model_path, const plan::Footsteps& walk, double dt,
+              const SensorSetup& sensors, const MujocoPlantOptions& opt = {});
+  ~MujocoPlant() override;
+  void reset(const plan::Footsteps& walk, const plan::Plan& plan) override;
+  void follow(const plan::Footsteps& walk, const plan::Plan& plan) override;
+  const SensorReadings& measure(const Eigen::Vector3d& push) override;
+  void advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) override;
+  const GroundTruth& truth() const override { return truth_; }
+  const char* name() const override { return "mujoco"; }
+  std::optional<std::string> fallen() const override;
+
+  const mjModel* model() const;
+  const mjData* data() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  GroundTruth truth_;
+  SensorReadings readings_;
+};
+
+}  // namespace gaitkit::sim

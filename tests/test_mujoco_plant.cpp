@@ -1,0 +1,110 @@
+// The multibody plant (sim/mujoco_plant.h) on the HRP-2-class model: standing, sensors
+// consistent with the contacts, the COG estimate, determinism, and gait-sim --plant mujoco.
+#include <gtest/gtest.h>
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "gaitkit/control/estimator.h"
+#include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/mujoco_plant.h"
+#include "support/sim_runs.h"
+
+using namespace gaitkit;
+
+namespace {
+
+std::string model_path() { return (test::source_dir() / "data/robots/hrp2class.xml").string(); }
+
+// Holds the plan's initial ZMP for `seconds` (the walk's first rest segment is longer) and
+// returns the largest deviation of the true COG from where it started.
+struct Standing {
+  double drift = 0, force_error = 0, estimate_error = 0, fext = 0;
+};
+Standing stand(double seconds) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(4);
+  plan::Footsteps still = walk;
+  still.timing.rest_start = seconds + 1.0;  // no step within the test
+  const plan::Plan plan = plan::plan_analytic(still);
+  sim::MujocoPlant plant(robot, model_path(), still, 0.001, {});
+  plant.reset(still, plan);
+  Standing s;
+  const plan::PlanState p0 = plan.at(0);
+  std::array<double, 2> x0{};
+  for (int k = 0; k < int(seconds * 1000); ++k) {
+    const sim::SensorReadings& r = plant.measure(Eigen::Vector3d::Zero());
+    if (k == 0) x0 = plant.truth().x;
+    const Eigen::Vector3d f = control::external_force(robot.mass, r.imu, still.gravity, r.right.force, r.left.force);
+    if (k >= 500) {  // after the first 0.5 s of settling on the contacts
+      s.fext = std::max(s.fext, f.head<2>().norm());
+      s.force_error = std::max(s.force_error, std::abs(r.right.force.z() + r.left.force.z() - robot.mass * 9.81) / (robot.mass * 9.81));
+    }
+    for (int a = 0; a < 2; ++a) {
+      s.drift = std::max(s.drift, std::abs(plant.truth().x[a] - x0[a]));
+      s.estimate_error = std::max(s.estimate_error, std::abs(r.com[a] - plant.truth().x[a]));
+    }
+    sim::ZmpCommand cmd;
+    cmd.p = {p0.axis[0].p, p0.axis[1].p};
+    cmd.held = true;
+    plant.advance(cmd, Eigen::Vector3d::Zero());
+    EXPECT_FALSE(plant.fallen()) << "t = " << k * 0.001;
+  }
+  return s;
+}
+
+}  // namespace
+
+// Standing 3 s on the walk's initial feet with the ZMP command held: the COG stays within
+// 5 mm, the F/T sensors carry the weight (the soles are massless below them) within 2 %
+// after 0.5 s of settling, the horizontal F_ext (24) stays small, and the COG estimate
+// from the encoders and the IMU is the true COG within 1 mm.
+TEST(MujocoPlant, StandsWithConsistentSensors) {
+  const Standing s = stand(3.0);
+  EXPECT_LT(s.drift, 0.005);
+  EXPECT_LT(s.force_error, 0.02);
+  EXPECT_LT(s.estimate_error, 1e-3);
+  EXPECT_LT(s.fext, 15.0) << "N: settling transients only";
+}
+
+// The closed loop on the multibody robot takes its first steps (a full recovered walk is
+// not reached yet: see README); two runs are byte-identical.
+TEST(MujocoPlant, WalksTheFirstStepsDeterministically) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  sim::SimConfig cfg;
+  cfg.strategy = sim::Strategy::Feedback;
+  sim::ClosedLoop loop(walk, robot, cfg);
+  auto once = [&](std::vector<double>& trace) {
+    sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
+    return loop.run(plant, std::nullopt, [&](const sim::Tick& t) { trace.push_back(t.x[0] + t.p[1] + t.right.force.z()); });
+  };
+  std::vector<double> a, b;
+  const sim::SimResult r1 = once(a), r2 = once(b);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(r1.plant, "mujoco");
+  const double first_ss_end = test::ss_start(walk, 2);  // the first step has landed by then
+  EXPECT_GT(double(r1.ticks) * cfg.dt, first_ss_end) << "fell before the first step landed: " << r1.fall_reason;
+}
+
+TEST(MujocoPlantCli, ModelErrorsExit2) {
+  test::TempDir tmp;
+  const std::string sim = test::tool("gait-sim").string();
+  const std::string base = sim + " run " + (test::source_dir() / "data/plans/straight.json").string() + " --robot " +
+                           (test::source_dir() / "data/robots/robot.json").string();
+  test::write_file(tmp / "bad.xml", "<mujoco><worldbody><geom type='box'/></worldbody>");
+  struct Case {
+    std::string extra, start;
+  };
+  for (const Case& c : {Case{" --plant mujoco", "--plant mujoco: give the robot's model with --model"},
+                        Case{" --model x.xml", "--model: only with --plant mujoco"},
+                        Case{" --plant mujoco --model " + (tmp / "none.xml").string(), (tmp / "none.xml").string() + ": MuJoCo: "},
+                        Case{" --plant mujoco --model " + (tmp / "bad.xml").string(), (tmp / "bad.xml").string() + ": MuJoCo: "}}) {
+    const auto r = test::run(base + c.extra + " -o " + (tmp / "log.csv").string());
+    EXPECT_EQ(r.exit_code, 2) << c.extra << ": " << r.err;
+    EXPECT_NE(r.err.find(c.start), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
+  }
+}
