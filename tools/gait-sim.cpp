@@ -132,7 +132,7 @@ struct SweepCommand {
   std::string profile = "rectangle";
   int ref_step = 3;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  bool quiet = false;
+  bool quiet = false, full_length = false;
 
   void add(CLI::App* sweep) {
     c.add(sweep, true);
@@ -146,6 +146,7 @@ struct SweepCommand {
     sweep->add_option("--reference-step", ref_step, "onsets are relative to the single support on this step");
     sweep->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
+    sweep->add_flag("--full-length", full_length, "run every cell to its end or fall (no early stop; same map)");
     sweep->add_option("-o,--output", map_out, "map CSV, or - for stdout (default)");
   }
 
@@ -185,13 +186,17 @@ struct SweepCommand {
     }
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
     io::OutputFile out(map_out);
-    const auto cells = sim::run_sweep(walk, robot, axes, c.config(), threads,
-                                      [&](std::size_t done, std::size_t total) {
+    sim::SweepOptions opt;
+    opt.threads = threads;
+    opt.early_stop = !full_length;
+    const std::size_t total = sim::sweep_size(axes);
+    opt.progress = [&](std::size_t done) {
                                         if (quiet) return;
                                         if (done % std::max<std::size_t>(1, total / 100) == 0 || done == total)
                                           std::fprintf(stderr, "\rgait-sim sweep: %zu/%zu cells (%3.0f%%)%s", done, total,
                                                        100.0 * double(done) / double(total), done == total ? "\n" : "");
-                                      });
+                                      };
+    const auto cells = sim::run_sweep_cells(walk, robot, axes, c.config(), sim::shard_cells(total, {}), opt);
     sim::write_sweep_csv(cells, out);
     out.commit();
     return 0;

@@ -8,8 +8,13 @@ namespace {
 constexpr std::size_t kFlushBytes = 1 << 16;
 }
 
-CsvWriter::CsvWriter(OutputFile& out, std::string_view header) : out_(out) {
+CsvWriter::CsvWriter(OutputFile& out, std::string_view header) : out_(&out) {
   buf_.reserve(kFlushBytes + 4096);
+  buf_.append(header);
+  buf_.push_back('\n');
+}
+
+CsvWriter::CsvWriter(std::string_view header) : out_(nullptr) {
   buf_.append(header);
   buf_.push_back('\n');
 }
@@ -44,11 +49,12 @@ CsvWriter& CsvWriter::text(std::string_view s) {
 void CsvWriter::end_row() {
   buf_.push_back('\n');
   row_started_ = false;
-  if (buf_.size() >= kFlushBytes) flush();
+  if (out_ && buf_.size() >= kFlushBytes) flush();
 }
 
 void CsvWriter::flush() {
-  out_.write(buf_);
+  if (!out_) return;
+  out_->write(buf_);
   buf_.clear();
 }
 

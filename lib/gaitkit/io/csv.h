@@ -13,6 +13,8 @@ class CsvWriter {
  public:
   /// Writes the header row immediately (column names carry units: `t_s,com_x_m,...`).
   CsvWriter(OutputFile& out, std::string_view header);
+  /// In memory: the text is kept (text()), flush() does nothing.
+  explicit CsvWriter(std::string_view header);
   ~CsvWriter() = default;
 
   CsvWriter& num(double v);     ///< round-trip shortest form; NaN/inf written as "nan"/"inf"
@@ -20,10 +22,11 @@ class CsvWriter {
   CsvWriter& integer(long long v);
   void end_row();
   void flush();  ///< also called by end_row when the buffer is large
+  const std::string& text() const { return buf_; }  ///< in memory: everything written
 
  private:
   void sep();
-  OutputFile& out_;
+  OutputFile* out_;
   std::string buf_;
   bool row_started_ = false;
 };

@@ -10,7 +10,7 @@ namespace {
 constexpr double kGridTol = 1e-9;  // relative tolerance deciding that T is on the grid
 }
 
-Sampler::Sampler(const Plan& plan, double dt) : plan_(plan), dt_(dt), t0_(plan.t_begin()) {
+Sampler::Sampler(const Plan& plan, double dt, std::size_t first) : plan_(plan), dt_(dt), t0_(plan.t_begin()) {
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError("--dt: expected a positive sampling period");
   const double span = plan.t_end() - t0_;
   const double ratio = span / dt;
@@ -23,7 +23,18 @@ Sampler::Sampler(const Plan& plan, double dt) : plan_(plan), dt_(dt), t0_(plan.t
     final_off_grid_ = true;
   }
   count_ = grid_last_ + 1 + (final_off_grid_ ? 1 : 0);
-  enter(0, 0.0);
+  if (first == 0 || first >= count_) {
+    enter(0, 0.0);
+    k_ = std::min(first, count_);
+    return;
+  }
+  // the segment of sample `first - 1` as next() would have reached it, then on as usual
+  const double t = t0_ + double(first - 1) * dt_;
+  const auto& segs = plan_.segments();
+  std::size_t j = 0;
+  while (j + 1 < segs.size() && t >= segs[j].t_end() - kGridTol * dt_) ++j;
+  enter(j, t - segs[j].t_start);
+  k_ = first;
 }
 
 void Sampler::enter(std::size_t seg, double tau) {

@@ -16,7 +16,8 @@ namespace gaitkit::plan {
 class Sampler {
  public:
   static constexpr int kResync = 512;
-  Sampler(const Plan& plan, double dt);
+  /// Starts at sample `first` (k = first..): as if the samples before it had been drawn.
+  Sampler(const Plan& plan, double dt, std::size_t first = 0);
   /// Total number of samples.
   std::size_t size() const { return count_; }
   /// Writes the next sample; false when done.

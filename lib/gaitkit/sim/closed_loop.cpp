@@ -63,7 +63,12 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
   reaction_.placement.max_deviation = cfg.max_deviation;
   for (const auto& st : walk0_.steps) reaction_.reach_reference.push_back(st.position.head<2>());
   plan_ = plan;
+  n_ticks_ = std::size_t(std::llround((plan.t_end() + cfg.settle) / cfg.dt)) + 1;
+  early_stop_applies_ = sim::early_stop_applies(plan, cfg);
+  if (early_stop_applies_) deviation_ = DeviationModel(w_nominal, cfg.dt, gains_, control::LowPass(cfg.lpf_cutoff, cfg.dt).gain());
 }
+
+
 
 void ClosedLoop::reset(Plant& plant) {
   walk_ = walk0_;
@@ -83,10 +88,17 @@ void ClosedLoop::reset(Plant& plant) {
   plant.reset(walk_, plan_);
 }
 
-SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink) {
+SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink,
+                          const RunOptions& options) {
   reset(plant);
-  const double t_final = plan_.t_end() + cfg_.settle;
-  const std::size_t n_ticks = std::size_t(std::llround(t_final / cfg_.dt)) + 1;
+  const std::size_t n_ticks = n_ticks_;  // re-plans keep the timing: t_end stays
+  // early stop: checked every kCheckTicks ticks once the push is over (force zero from the
+  // tick after next: its profile ended a whole period before)
+  constexpr std::size_t kCheckTicks = 25;
+  const bool early = options.early_stop && early_stop_applies_;
+  const double push_over = push ? push->end() + cfg_.dt : 0.0;
+  std::size_t next_check = 0;
+  bool decided_recovered = false;
   for (std::size_t k = 0; k < n_ticks; ++k) {
     const double t = double(k) * cfg_.dt;
     const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
@@ -99,14 +111,23 @@ SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, cons
     log(plant, t, F, sink);
     res_.ticks = k + 1;
     if (judge(t, k + 1 == n_ticks)) break;
+    if (early && k + 1 < n_ticks && k + 1 >= next_check && double(k + 1) * cfg_.dt >= push_over) {
+      next_check = k + 1 + kCheckTicks;
+      if ((decided_recovered = decided(plant, k + 1, options))) {
+        res_.decided_at = double(k + 1) * cfg_.dt;
+        break;
+      }
+    }
   }
   res_.final_walk = walk_;
-  if (!res_.fall_time) {
+  if (decided_recovered) {
+    res_.recovered = true;
+  } else if (!res_.fall_time) {
     const auto& x = plant.truth().x;
     const auto& v = plant.truth().v;
     const int n = int(walk_.steps.size());
     const Polygon final_poly = support_polygon(robot_, walk_, {n - 2, n - 1});
-    res_.recovered = std::hypot(v[0], v[1]) < 0.05 && final_poly.contains(Eigen::Vector2d(x[0], x[1]));
+    res_.recovered = std::hypot(v[0], v[1]) < kRestSpeed && final_poly.contains(Eigen::Vector2d(x[0], x[1]));
     if (!res_.recovered) res_.fall_reason = "not-at-rest-at-end";
   }
   for (std::size_t s = 0; s < walk_.steps.size(); ++s) {
@@ -285,7 +306,7 @@ bool ClosedLoop::judge(double t, bool last_tick) {
   const bool after_last_landing = t >= land_.back() && land_.back() > -INFINITY;
   if (after_last_landing && !last_tick) {
     const Eigen::Vector2d xi(tk_.x[0] + tk_.v[0] / now_.omega, tk_.x[1] + tk_.v[1] / now_.omega);
-    if (!polygon_.contains(xi, 1e-9)) {
+    if (!polygon_.contains(xi, kCaptureTolerance)) {
       res_.fall_time = t;
       res_.fall_reason = "capture-point-outside-final-support";
       return true;
@@ -294,11 +315,45 @@ bool ClosedLoop::judge(double t, bool last_tick) {
   return false;
 }
 
+// --- early stop (early_stop.h): the state at the start of tick `next` and the prediction
+bool ClosedLoop::decided(const Plant& plant, std::size_t next, const RunOptions& options) {
+  // quick refusals from this tick alone (each is implied by the prediction's first step):
+  // still re-planning, saturated, or the feedback offset at its peak
+  if (use_stepping_ && (now_.sel[0].alpha != 0 || now_.sel[1].alpha != 0)) return false;
+  if (now_.p_real(0) != now_.p_cmd[0] || now_.p_real(1) != now_.p_cmd[1]) return false;
+  const double zmp = std::hypot(pd_[0], pd_[1]) + kEarlyStopSlack;
+  if (!(zmp * zmp < peak_zmp_dev2_)) return false;
+  const Eigen::Vector3d y = lpf_.value();
+  if (!(std::abs(y.z()) <= 1e-9)) return false;  // p_F linear in the horizontal force only
+  const double t = double(next) * cfg_.dt;
+  const plan::PlanState id = plan_.at(std::min(t, plan_.t_end()));
+  RunSnapshot now;
+  now.tick = next;
+  const plan::Segment& seg = plan_.segments()[id.segment];
+  // p_F of the next tick: the estimate decays by the LPF with no force to follow
+  const Eigen::Vector3d base_ref(id.axis[0].x, id.axis[1].x, seg.spec.zmp_start.z() + seg.spec.height);
+  const Eigen::Vector3d zmp_ref(id.axis[0].p, id.axis[1].p, seg.spec.zmp_start.z());
+  const Eigen::Vector2d pf = control::zmp_disturbance(base_ref, zmp_ref, (1.0 - lpf_.gain()) * y, mass_, gravity_);
+  for (int a = 0; a < 2; ++a)
+    now.dev[a] = {plant.truth().x[a] - id.axis[a].x, plant.truth().v[a] - id.axis[a].v, pd_[a], pf(a)};
+  now.peak_zmp_dev2 = peak_zmp_dev2_;
+  now.peak_cog = res_.peak_cog_deviation;
+  now.fall_distance = cfg_.fall_distance;
+  now.stepping = use_stepping_;
+  if (!(std::hypot(now.dev[0].x, now.dev[1].x) + kEarlyStopSlack < std::min(now.fall_distance, now.peak_cog)))
+    return false;
+  // the margins of the current plan: walk0's, shared by a sweep, or streamed along the
+  // prediction (they refer to walk_ and plan_, which stay as they are meanwhile)
+  if (plan_version_ == 1 && options.margins) return decided_recovered(deviation_, *options.margins, now);
+  const DecisionMargins margins(walk_, plan_, robot_, cfg_.dt, n_ticks_, next, false);
+  return decided_recovered(deviation_, margins, now);
+}
+
 SimResult simulate(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
-                   const SimConfig& cfg, const TickSink& sink) {
+                   const SimConfig& cfg, const TickSink& sink, const RunOptions& options) {
   ClosedLoop loop(walk, robot, cfg);
   LipmPlant plant(robot, cfg.dt, cfg.sensors);
-  return loop.run(plant, push, sink);
+  return loop.run(plant, push, sink, options);
 }
 
 }  // namespace gaitkit::sim

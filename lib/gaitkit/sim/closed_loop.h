@@ -24,7 +24,11 @@
 // the last landing the capture point x + xdot/w leaves the support polygon. Recovered:
 // no fall, and at the end (plan + settle time) the COG is at rest (|v| < 0.05 m/s)
 // over the final support polygon.
+// Early stop (RunOptions::early_stop, early_stop.h): the run ends as soon as its outcome
+// is decided: at a fall, or once the rest of the run provably changes neither the outcome
+// nor the peaks (SimResult::decided_at).
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +39,7 @@
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/robot/robot.h"
+#include "gaitkit/sim/early_stop.h"
 #include "gaitkit/sim/plant.h"
 #include "gaitkit/sim/push_profile.h"
 #include "gaitkit/sim/sensors.h"
@@ -47,6 +52,9 @@ enum class Strategy { Combined, Feedback, Step, None };
 const char* to_string(Strategy s);
 /// InputError for an unknown name ("unknown strategy 'x': expected ...").
 Strategy strategy_from_string(const std::string& s);
+
+inline constexpr double kRestSpeed = 0.05;          ///< m/s: "at rest" at the end of a run
+inline constexpr double kCaptureTolerance = 1e-9;   ///< m: the capture point may touch the polygon
 
 struct SimConfig {
   double dt = 0.001;
@@ -83,12 +91,24 @@ struct SimResult {
   double peak_cog_deviation = 0;  ///< max |x - x_ideal|, m
   std::vector<StepDelta> modified_steps;
   int replans = 0;
-  std::size_t ticks = 0;
+  std::size_t ticks = 0;  ///< ticks simulated
+  /// Early stop: the time from which the outcome and the peaks were known (the run ended
+  /// there, recovered); empty when the run went to its end or fall.
+  std::optional<double> decided_at;
   control::Poles poles;
   plan::Footsteps final_walk;
 };
 
 using TickSink = std::function<void(const Tick&)>;
+
+/// How a run is carried out (not what is simulated: the outcome is the same either way).
+struct RunOptions {
+  /// End the run once its outcome is decided (early_stop.h); off: to the end or the fall.
+  bool early_stop = false;
+  /// The decision margins of the walk as given (computed once and shared by a sweep's
+  /// cells); computed on the first check when empty.
+  std::shared_ptr<const DecisionMargins> margins;
+};
 
 /// InputError unless the control period dt divides every phase of the plan (the
 /// controller switches contacts on ticks).
@@ -102,8 +122,11 @@ class ClosedLoop {
   /// does not divide the phases, or the robot has no mass.
   ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, const SimConfig& cfg);
   /// Runs the walk on the plant from its start with an optional push.
-  SimResult run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink = {});
+  SimResult run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink = {},
+                const RunOptions& options = {});
   const control::Poles& poles() const { return poles_; }
+  /// The number of ticks of a full-length run.
+  std::size_t n_ticks() const { return n_ticks_; }
 
  private:
   void reset(Plant& plant);
@@ -115,6 +138,7 @@ class ClosedLoop {
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
   void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
   bool judge(double t, bool last_tick);
+  bool decided(const Plant& plant, std::size_t next_tick, const RunOptions& options);
 
   // set-up
   plan::Footsteps walk0_;
@@ -125,6 +149,9 @@ class ClosedLoop {
   control::FeedbackGains gains_;
   bool use_feedback_, use_stepping_;
   react::PushReactionOptions reaction_;
+  std::size_t n_ticks_ = 0;
+  bool early_stop_applies_ = false;
+  DeviationModel deviation_;
 
   // state of the run
   plan::Footsteps walk_;
@@ -158,7 +185,7 @@ class ClosedLoop {
 
 /// Runs the closed loop over the walk (a rest walk) on the LIPM plant with an optional push.
 SimResult simulate(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
-                   const SimConfig& cfg, const TickSink& sink = {});
+                   const SimConfig& cfg, const TickSink& sink = {}, const RunOptions& options = {});
 
 }  // namespace gaitkit::sim
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/text.h"
 
 namespace gaitkit::sim {
 
@@ -30,6 +31,11 @@ Eigen::Vector3d SimPush::force(double t) const {
   return magnitude * shape * Eigen::Vector3d(std::cos(direction), std::sin(direction), 0.0);
 }
 
+double SimPush::end() const {
+  if (profile == Profile::Series) return series.empty() ? onset : onset + series.back()[0];
+  return onset + duration;
+}
+
 double SimPush::impulse() const {
   if (profile == Profile::Rectangle) return magnitude * duration;
   if (profile == Profile::HalfSine) return magnitude * duration * 2.0 / kPi;
@@ -51,6 +57,12 @@ SimPush SimPush::with_impulse(double impulse, double onset, double duration, dou
   return s;
 }
 
+void check_push_onset(const plan::Plan& plan, double onset, const std::string& detail) {
+  if (onset >= plan.t_begin() && onset < plan.t_end()) return;
+  throw InputError("a push at " + io::format_number(onset) + " s" + detail + " starts outside the walk [" +
+                   io::format_number(plan.t_begin()) + ", " + io::format_number(plan.t_end()) + ") s");
+}
+
 SimPush sim_push_from_document(const io::Document& doc, const std::string& path, const plan::Plan& plan) {
   const io::Node root(doc);
   SimPush p;
@@ -59,8 +71,16 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
       root.fail(std::string("missing required field \"") + key + "\" (simulation form of gaitkit.push/1)");
   const io::Node onset = root["onset"];
   if (onset.has("time") == onset.has("step")) onset.fail("exactly one of \"time\" and \"step\" is required");
+  const auto in_walk = [&](const io::Node& where) {
+    try {
+      check_push_onset(plan, p.onset);
+    } catch (const InputError& e) {
+      where.fail(e.what());
+    }
+  };
   if (onset.has("time")) {
     p.onset = onset["time"].number();
+    in_walk(onset["time"]);
   } else {
     const double k = onset["step"].number();  // a non-negative integer (schema) that must fit an int
     if (!(k >= 0 && k <= std::numeric_limits<int>::max()))
@@ -75,6 +95,7 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
         break;
       }
     if (!found) onset["step"].fail("the walk has no single-support phase on step " + std::to_string(step));
+    in_walk(onset.has("fraction") ? onset["fraction"] : onset["step"]);
   }
   const std::string prof = root.has("profile") ? root["profile"].string() : "rectangle";
   p.profile = prof == "rectangle" ? Profile::Rectangle : prof == "half-sine" ? Profile::HalfSine : Profile::Series;

@@ -25,12 +25,18 @@ struct SimPush {
 
   Eigen::Vector3d force(double t) const;  ///< applied force at absolute time t
   double impulse() const;                  ///< N s, |integral of the force|
+  double end() const;                      ///< s: the force is zero after this time
   /// A push with this profile delivering `impulse` (N s): magnitude set accordingly.
   static SimPush with_impulse(double impulse, double onset, double duration, double direction_rad, Profile p);
 };
 
+/// InputError unless a push starting at `onset` starts inside the walk [0, end of plan):
+/// "a push at 53.2 s<detail> starts outside the walk [0, 9.5) s".
+void check_push_onset(const plan::Plan& plan, double onset, const std::string& detail = "");
+
 /// Reads the simulation form; an onset {"step": k, "fraction": f} is resolved on `plan`
-/// (start of the single support on step k + f of its duration). CSV profiles are read
+/// (start of the single support on step k + f of its duration); the push must start within
+/// the walk (check_push_onset, at /onset/time or /onset/fraction). CSV profiles are read
 /// relative to the push document's directory.
 SimPush sim_push_from_document(const io::Document& doc, const std::string& path, const plan::Plan& plan);
 

@@ -1,5 +1,6 @@
 #include "gaitkit/sim/sweep.h"
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "gaitkit/io/csv.h"
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/text.h"
 
 namespace gaitkit::sim {
 
@@ -64,84 +66,164 @@ double reference_onset(const plan::Plan& plan, int step) {
   throw InputError("the walk has no single support on step " + std::to_string(step));
 }
 
-std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
-                                 const SimConfig& base, unsigned threads,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+void check_sweep_onsets(const plan::Plan& plan, const SweepAxes& axes) {
+  const double t_ref = reference_onset(plan, axes.reference_step);
+  for (double onset : axes.onset) check_push_onset(plan, t_ref + onset, " (onset " + io::format_number(onset) + " s)");
+}
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  const auto whole = [](std::string_view s, std::size_t& v) {
+    auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+  };
+  Shard sh;
+  if (slash == std::string::npos || !whole(std::string_view(text).substr(0, slash), sh.index) ||
+      !whole(std::string_view(text).substr(slash + 1), sh.count) || sh.count == 0 || sh.index >= sh.count)
+    throw InputError("expected a shard i/N with 0 <= i < N, got '" + text + "'");
+  return sh;
+}
+
+std::string to_string(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
+
+std::vector<std::size_t> shard_cells(std::size_t total, const Shard& shard) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = shard.index; i < total; i += shard.count) out.push_back(i);
+  return out;
+}
+
+namespace {
+
+struct CellSetup {
+  SweepCell cell;
+  SimConfig cfg;
+  SimPush push;
+};
+
+// The cell's parameters, configuration and push from its index (the numbering of sweep.h).
+CellSetup cell_setup(const SweepAxes& axes, const SimConfig& base, double t_ref, std::size_t i) {
+  const std::size_t nl = std::max<std::size_t>(1, axes.lpf_cutoff.size()), np = std::max<std::size_t>(1, axes.poles.size());
+  std::size_t r = i;
+  CellSetup s{SweepCell{}, base, SimPush{}};
+  SweepCell& c = s.cell;
+  SimConfig& cfg = s.cfg;
+  c.index = i;
+  c.strategy = axes.strategy[r % axes.strategy.size()];
+  r /= axes.strategy.size();
+  if (!axes.poles.empty()) cfg.poles = axes.poles[r % np];
+  r /= np;
+  if (!axes.lpf_cutoff.empty()) cfg.lpf_cutoff = axes.lpf_cutoff[r % nl];
+  r /= nl;
+  c.duration = axes.duration[r % axes.duration.size()];
+  r /= axes.duration.size();
+  c.direction_deg = axes.direction_deg[r % axes.direction_deg.size()];
+  r /= axes.direction_deg.size();
+  c.onset = axes.onset[r % axes.onset.size()];
+  r /= axes.onset.size();
+  c.impulse = axes.impulse[r];
+  cfg.strategy = c.strategy;
+  cfg.sensors.seed = mix(base.sensors.seed ^ mix(i));
+  c.lpf_cutoff = cfg.lpf_cutoff;
+  s.push = SimPush::with_impulse(c.impulse, t_ref + c.onset, c.duration, c.direction_deg * kPi / 180.0, axes.profile);
+  return s;
+}
+
+}  // namespace
+
+std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
+                                       const SimConfig& base, const std::vector<std::size_t>& indices,
+                                       const SweepOptions& options) {
   const std::size_t total = sweep_size(axes);
+  for (std::size_t i : indices)
+    if (i >= total) throw InputError("cell " + std::to_string(i) + " is not in a sweep of " + std::to_string(total) + " cells");
   const plan::Plan plan = plan::plan_analytic(walk);
   const double t_ref = reference_onset(plan, axes.reference_step);
-  std::vector<SweepCell> cells(total);
+  check_sweep_onsets(plan, axes);
+  // The decision margins of the walk, shared by every cell (they do not depend on the
+  // strategy, poles or LPF): computed once, before the workers start.
+  RunOptions run_options;
+  run_options.early_stop = options.early_stop;
+  if (options.early_stop) {
+    const ClosedLoop probe(walk, robot, base);
+    run_options.margins = std::make_shared<const DecisionMargins>(walk, plan, robot, base.dt, probe.n_ticks(), 0, true);
+  }
+  std::vector<std::optional<SweepCell>> cells(indices.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;
   std::exception_ptr error;
-  const std::size_t nl = std::max<std::size_t>(1, axes.lpf_cutoff.size()), np = std::max<std::size_t>(1, axes.poles.size());
+  const auto stopped = [&] { return options.interrupt && options.interrupt->load() != 0; };
   auto worker = [&]() {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= total) return;
-      std::size_t r = i;
-      SweepCell c;
-      c.strategy = axes.strategy[r % axes.strategy.size()];
-      r /= axes.strategy.size();
-      SimConfig cfg = base;
-      if (!axes.poles.empty()) cfg.poles = axes.poles[r % np];
-      r /= np;
-      if (!axes.lpf_cutoff.empty()) cfg.lpf_cutoff = axes.lpf_cutoff[r % nl];
-      r /= nl;
-      c.duration = axes.duration[r % axes.duration.size()];
-      r /= axes.duration.size();
-      c.direction_deg = axes.direction_deg[r % axes.direction_deg.size()];
-      r /= axes.direction_deg.size();
-      c.onset = axes.onset[r % axes.onset.size()];
-      r /= axes.onset.size();
-      c.impulse = axes.impulse[r];
-      cfg.strategy = c.strategy;
-      cfg.sensors.seed = mix(base.sensors.seed ^ mix(i));
-      c.lpf_cutoff = cfg.lpf_cutoff;
+      if (stopped()) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= indices.size()) return;
       try {
-        const SimPush push =
-            SimPush::with_impulse(c.impulse, t_ref + c.onset, c.duration, c.direction_deg * kPi / 180.0, axes.profile);
-        const SimResult res = simulate(walk, robot, push, cfg);
+        CellSetup s = cell_setup(axes, base, t_ref, indices[k]);
+        const SimResult res = simulate(walk, robot, s.push, s.cfg, {}, run_options);
+        SweepCell& c = s.cell;
         c.poles = res.poles;
         c.recovered = res.recovered;
-        c.fall_time = res.fall_time ? *res.fall_time : -1.0;
+        c.fall_time = res.fall_time;
         c.peak_zmp_deviation = res.peak_zmp_deviation;
         c.modified_steps = int(res.modified_steps.size());
         c.replans = res.replans;
+        cells[k] = c;
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
-        next = total;
+        next = indices.size();
         return;
       }
-      cells[i] = c;
       const std::size_t d = ++done;
-      if (progress) {
+      if (options.progress) {
         std::lock_guard<std::mutex> lock(mu);
-        progress(d, total);
+        options.progress(d);
       }
     }
   };
-  threads = std::max(1u, threads);
+  const unsigned threads = std::max(1u, options.threads);
   std::vector<std::thread> pool;
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
-  return cells;
+  std::vector<SweepCell> out;
+  out.reserve(indices.size());
+  for (auto& c : cells)
+    if (c) out.push_back(*c);
+  std::sort(out.begin(), out.end(), [](const SweepCell& a, const SweepCell& b) { return a.index < b.index; });
+  return out;
+}
+
+std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
+                                 const SimConfig& base, unsigned threads,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  const std::size_t total = sweep_size(axes);
+  SweepOptions options;
+  options.threads = threads;
+  if (progress) options.progress = [&](std::size_t d) { progress(d, total); };
+  return run_sweep_cells(walk, robot, axes, base, shard_cells(total, Shard{}), options);
 }
 
 const char* const kSweepHeader =
     "impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
     "fall_time_s,peak_zmp_deviation_m,modified_steps,replans";
 
+void write_sweep_row(io::CsvWriter& w, const SweepCell& c) {
+  w.num(c.impulse).num(c.onset).num(c.direction_deg).num(c.duration).num(c.lpf_cutoff);
+  for (const auto& p : c.poles) w.num(p.real());
+  w.text(to_string(c.strategy)).integer(c.recovered ? 1 : 0);
+  if (c.fall_time)
+    w.num(*c.fall_time);
+  else
+    w.text("");
+  w.num(c.peak_zmp_deviation).integer(c.modified_steps).integer(c.replans);
+}
+
 void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out) {
   io::CsvWriter w(out, kSweepHeader);
   for (const auto& c : cells) {
-    w.num(c.impulse).num(c.onset).num(c.direction_deg).num(c.duration).num(c.lpf_cutoff);
-    for (const auto& p : c.poles) w.num(p.real());
-    w.text(to_string(c.strategy)).integer(c.recovered ? 1 : 0).num(c.fall_time).num(c.peak_zmp_deviation);
-    w.integer(c.modified_steps).integer(c.replans);
+    write_sweep_row(w, c);
     w.end_row();
   }
   w.flush();

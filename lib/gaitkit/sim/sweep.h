@@ -4,9 +4,21 @@
 // run in parallel on std::threads. Deterministic: the cell's sensor seed is derived from
 // the base seed and the cell index only, and results are stored by cell index, so the
 // map does not depend on the thread count. Memory is one small record per cell.
+//
+// Cells are numbered: index i = (((((impulse * n_onset + onset) * n_direction + direction)
+// * n_duration + duration) * n_lpf + lpf) * n_poles + poles) * n_strategy + strategy, the
+// order of the map's rows. A shard i/N of a sweep is the cells i, i + N, i + 2N, ...
+// (round robin: every shard gets cells of every impulse, so shards take about equally
+// long); shards and resumed runs compute exactly the cells an unsharded run would, with
+// the same seeds, so joined they give the same map (sweep_part.h).
+// By default cells end early once their outcome is decided (early_stop.h); the map is the
+// same as with every cell run to its end (`SweepOptions::early_stop = false`).
+#include <atomic>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "gaitkit/io/csv.h"
 #include "gaitkit/sim/closed_loop.h"
 
 namespace gaitkit::sim {
@@ -24,11 +36,12 @@ struct SweepAxes {
 };
 
 struct SweepCell {
+  std::size_t index = 0;  ///< the cell's number (above)
   double impulse = 0, onset = 0, direction_deg = 0, duration = 0, lpf_cutoff = 0;
   control::Poles poles;
   Strategy strategy = Strategy::Combined;
   bool recovered = false;
-  double fall_time = -1;  ///< -1 when none
+  std::optional<double> fall_time;  ///< empty when none (an empty CSV field)
   double peak_zmp_deviation = 0;
   int modified_steps = 0;
   int replans = 0;
@@ -41,14 +54,47 @@ std::vector<double> parse_range(const std::string& text);
 /// to (InputError when the walk has none).
 double reference_onset(const plan::Plan& plan, int step);
 
+/// InputError unless every onset puts its push inside the walk ("a push at 52.3 s (onset
+/// 50 s) starts outside the walk [0, 9.5) s").
+void check_sweep_onsets(const plan::Plan& plan, const SweepAxes& axes);
+
 std::size_t sweep_size(const SweepAxes& axes);
 
-/// Runs every cell; `progress(done, total)` is called from the workers (serialised).
+/// A deterministic share of a sweep: cells index, index + count, index + 2 count, ...
+struct Shard {
+  std::size_t index = 0, count = 1;
+  bool operator==(const Shard&) const = default;
+};
+/// "i/N" with 0 <= i < N (InputError otherwise).
+Shard parse_shard(const std::string& text);
+std::string to_string(const Shard& s);
+/// The cells of the shard of a sweep of `total` cells, in increasing order.
+std::vector<std::size_t> shard_cells(std::size_t total, const Shard& shard);
+
+struct SweepOptions {
+  unsigned threads = 1;
+  bool early_stop = true;  ///< end each cell once its outcome is decided (early_stop.h)
+  /// When set and non-zero (a signal number, io/interrupt.h), the workers take no new cell:
+  /// run_sweep_cells returns the cells finished so far.
+  const std::atomic<int>* interrupt = nullptr;
+  /// Called after every finished cell with the number finished in this call (serialised).
+  std::function<void(std::size_t)> progress;
+};
+
+/// Runs the cells `indices` (each once; any order) and returns those that finished, by
+/// increasing index: all of them unless interrupted.
+std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
+                                       const SimConfig& base, const std::vector<std::size_t>& indices,
+                                       const SweepOptions& options);
+
+/// Runs every cell (early stop on); `progress(done, total)` is called from the workers (serialised).
 std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
                                  const SimConfig& base, unsigned threads,
                                  const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 extern const char* const kSweepHeader;
+/// One map row (no newline), as write_sweep_csv writes it.
+void write_sweep_row(io::CsvWriter& w, const SweepCell& c);
 void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out);
 
 }  // namespace gaitkit::sim
