@@ -47,6 +47,7 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
   if (walk.phase != plan::StartPhase::Rest)
     io::fail(walk.source, io::Json::json_pointer("/start/phase"), "a closed-loop simulation needs a \"rest\" walk");
   if (!(robot.mass > 0)) throw InputError("robot: mass must be positive");
+  walk0_.document = nullptr;  // the loop needs the steps, not the JSON tree (and is copied by sweeps)
   const plan::Plan plan = plan::plan_analytic(walk0_);
   check_control_period(plan, cfg.dt);
   const double w_nominal = plan.segments().front().spec.omega;
@@ -71,8 +72,7 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
 
 
 void ClosedLoop::reset(Plant& plant) {
-  walk_ = walk0_;
-  walk_.document = nullptr;  // the working copy is re-planned often: no JSON tree to copy along
+  walk_ = walk0_;  // (no JSON tree: the working copy is re-planned often)
   if (plan_version_ != 0) plan_ = plan::plan_analytic(walk_);
   plan_version_ = 1;
   land_ = landing_times(plan_, walk_.steps.size());
@@ -90,31 +90,51 @@ void ClosedLoop::reset(Plant& plant) {
 
 SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink,
                           const RunOptions& options) {
+  start(plant);
+  return finish(plant, push, sink, options);
+}
+
+void ClosedLoop::start(Plant& plant) {
   reset(plant);
-  const std::size_t n_ticks = n_ticks_;  // re-plans keep the timing: t_end stays
+  next_tick_ = 0;
+}
+
+// One control tick at t = k dt; true when it ends the run (a fall, or the last tick).
+bool ClosedLoop::tick(Plant& plant, std::size_t k, const std::optional<SimPush>& push, const TickSink& sink) {
+  const double t = double(k) * cfg_.dt;
+  const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
+  measure(plant, t, F);
+  estimate();
+  select();
+  react(plant, t);
+  feedback();
+  actuate(plant, t, F);
+  log(plant, t, F, sink);
+  res_.ticks = k + 1;
+  next_tick_ = k + 1;
+  return judge(t, k + 1 == n_ticks_) || k + 1 == n_ticks_;
+}
+
+void ClosedLoop::run_undisturbed_to(Plant& plant, std::size_t tick_end) {
+  while (next_tick_ < std::min(tick_end, n_ticks_) && !res_.fall_time) tick(plant, next_tick_, std::nullopt, {});
+}
+
+SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink,
+                             const RunOptions& options) {
   // early stop: checked every kCheckTicks ticks once the push is over (force zero from the
   // tick after next: its profile ended a whole period before)
-  constexpr std::size_t kCheckTicks = 25;
+  constexpr std::size_t kCheckTicks = 10;
   const bool early = options.early_stop && early_stop_applies_;
   const double push_over = push ? push->end() + cfg_.dt : 0.0;
   std::size_t next_check = 0;
   bool decided_recovered = false;
-  for (std::size_t k = 0; k < n_ticks; ++k) {
-    const double t = double(k) * cfg_.dt;
-    const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
-    measure(plant, t, F);
-    estimate();
-    select();
-    react(plant, t);
-    feedback();
-    actuate(plant, t, F);
-    log(plant, t, F, sink);
-    res_.ticks = k + 1;
-    if (judge(t, k + 1 == n_ticks)) break;
-    if (early && k + 1 < n_ticks && k + 1 >= next_check && double(k + 1) * cfg_.dt >= push_over) {
-      next_check = k + 1 + kCheckTicks;
-      if ((decided_recovered = decided(plant, k + 1, options))) {
-        res_.decided_at = double(k + 1) * cfg_.dt;
+  while (!res_.fall_time && next_tick_ < n_ticks_) {
+    if (tick(plant, next_tick_, push, sink)) break;
+    const std::size_t k = next_tick_;  // the next tick
+    if (early && k >= next_check && double(k) * cfg_.dt >= push_over) {
+      next_check = k + kCheckTicks;
+      if ((decided_recovered = decided(plant, k, options))) {
+        res_.decided_at = double(k) * cfg_.dt;
         break;
       }
     }

@@ -121,9 +121,19 @@ class ClosedLoop {
   /// InputError when the walk is not a rest walk, the control period is not positive or
   /// does not divide the phases, or the robot has no mass.
   ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, const SimConfig& cfg);
-  /// Runs the walk on the plant from its start with an optional push.
+  /// Runs the walk on the plant from its start with an optional push: start() + finish().
   SimResult run(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink = {},
                 const RunOptions& options = {});
+  /// A run in steps. start(): back to t = 0 (the loop and the plant). run_undisturbed_to():
+  /// the ticks before `tick` without a push, logging nothing (a sweep runs this common start
+  /// of the runs whose pushes begin later once, copies the loop and the plant, and finishes
+  /// each copy with its own push: the same bits as a whole run, since nothing depends on
+  /// the push before it begins). finish(): the remaining ticks, with the push.
+  void start(Plant& plant);
+  void run_undisturbed_to(Plant& plant, std::size_t tick);
+  SimResult finish(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink = {},
+                   const RunOptions& options = {});
+  std::size_t next_tick() const { return next_tick_; }
   const control::Poles& poles() const { return poles_; }
   /// The number of ticks of a full-length run.
   std::size_t n_ticks() const { return n_ticks_; }
@@ -138,6 +148,7 @@ class ClosedLoop {
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
   void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
   bool judge(double t, bool last_tick);
+  bool tick(Plant& plant, std::size_t k, const std::optional<SimPush>& push, const TickSink& sink);
   bool decided(const Plant& plant, std::size_t next_tick, const RunOptions& options);
 
   // set-up
@@ -154,6 +165,7 @@ class ClosedLoop {
   DeviationModel deviation_;
 
   // state of the run
+  std::size_t next_tick_ = 0;
   plan::Footsteps walk_;
   plan::Plan plan_;
   std::vector<double> land_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <charconv>
+#include <map>
 #include <cmath>
 #include <mutex>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "gaitkit/io/csv.h"
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/text.h"
+#include "gaitkit/sim/lipm_plant.h"
 
 namespace gaitkit::sim {
 
@@ -130,6 +132,51 @@ CellSetup cell_setup(const SweepAxes& axes, const SimConfig& base, double t_ref,
 
 }  // namespace
 
+namespace {
+
+bool noise_free(const SensorSetup& s) { return s.force.std == 0 && s.torque.std == 0 && s.imu.std == 0; }
+
+// The first tick whose time is not before t (every earlier tick has no push).
+std::size_t first_tick_at(double t, double dt) {
+  std::size_t k = t > 0 ? std::size_t(std::ceil(t / dt)) : 0;
+  while (k > 0 && double(k - 1) * dt >= t) --k;
+  while (double(k) * dt < t) ++k;
+  return k;
+}
+
+// Work units: cells of one configuration (strategy, poles, LPF) and one onset, in chunks.
+// With noise-free sensors (the seed then changes nothing) every run of a configuration is
+// its undisturbed run until its push begins: a unit simulates that common start once and
+// finishes a copy of the loop and the plant per cell.
+struct Unit {
+  std::size_t start_tick = 0;
+  std::vector<std::size_t> slots;  ///< positions in `indices`
+};
+
+std::vector<Unit> work_units(const SweepAxes& axes, const SimConfig& base, double t_ref,
+                             const std::vector<std::size_t>& indices, unsigned threads) {
+  std::vector<Unit> units;
+  if (!noise_free(base.sensors)) {
+    for (std::size_t k = 0; k < indices.size(); ++k) units.push_back({0, {k}});
+    return units;
+  }
+  const std::size_t configs = axes.strategy.size() * std::max<std::size_t>(1, axes.poles.size()) *
+                              std::max<std::size_t>(1, axes.lpf_cutoff.size());
+  const std::size_t per_onset = configs * axes.duration.size() * axes.direction_deg.size();
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::size_t>> groups;  // (onset, config) -> slots
+  for (std::size_t k = 0; k < indices.size(); ++k)
+    groups[{(indices[k] / per_onset) % axes.onset.size(), indices[k] % configs}].push_back(k);
+  const std::size_t chunk = std::max<std::size_t>(1, indices.size() / (8 * std::size_t(std::max(1u, threads))));
+  for (const auto& [key, slots] : groups)
+    for (std::size_t a = 0; a < slots.size(); a += chunk)
+      units.push_back({first_tick_at(t_ref + axes.onset[key.first], base.dt),
+                       std::vector<std::size_t>(slots.begin() + std::ptrdiff_t(a),
+                                                slots.begin() + std::ptrdiff_t(std::min(slots.size(), a + chunk)))});
+  return units;
+}
+
+}  // namespace
+
 std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
                                        const SimConfig& base, const std::vector<std::size_t>& indices,
                                        const SweepOptions& options) {
@@ -147,6 +194,8 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
     const ClosedLoop probe(walk, robot, base);
     run_options.margins = std::make_shared<const DecisionMargins>(walk, plan, robot, base.dt, probe.n_ticks(), 0, true);
   }
+  const unsigned threads = std::max(1u, options.threads);
+  const std::vector<Unit> units = work_units(axes, base, t_ref, indices, threads);
   std::vector<std::optional<SweepCell>> cells(indices.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mu;
@@ -155,33 +204,46 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
   auto worker = [&]() {
     for (;;) {
       if (stopped()) return;
-      const std::size_t k = next.fetch_add(1);
-      if (k >= indices.size()) return;
+      const std::size_t u = next.fetch_add(1);
+      if (u >= units.size()) return;
       try {
-        CellSetup s = cell_setup(axes, base, t_ref, indices[k]);
-        const SimResult res = simulate(walk, robot, s.push, s.cfg, {}, run_options);
-        SweepCell& c = s.cell;
-        c.poles = res.poles;
-        c.recovered = res.recovered;
-        c.fall_time = res.fall_time;
-        c.peak_zmp_deviation = res.peak_zmp_deviation;
-        c.modified_steps = int(res.modified_steps.size());
-        c.replans = res.replans;
-        cells[k] = c;
+        const Unit& unit = units[u];
+        std::optional<ClosedLoop> start_loop;
+        std::optional<LipmPlant> start_plant;
+        for (std::size_t slot : unit.slots) {
+          if (stopped()) return;
+          CellSetup s = cell_setup(axes, base, t_ref, indices[slot]);
+          if (!start_loop) {  // the common start of the unit's runs
+            start_loop.emplace(walk, robot, s.cfg);
+            start_plant.emplace(robot, s.cfg.dt, s.cfg.sensors);
+            start_loop->start(*start_plant);
+            start_loop->run_undisturbed_to(*start_plant, unit.start_tick);
+          }
+          ClosedLoop loop = *start_loop;
+          LipmPlant plant = *start_plant;
+          const SimResult res = loop.finish(plant, s.push, {}, run_options);
+          SweepCell& c = s.cell;
+          c.poles = res.poles;
+          c.recovered = res.recovered;
+          c.fall_time = res.fall_time;
+          c.peak_zmp_deviation = res.peak_zmp_deviation;
+          c.modified_steps = int(res.modified_steps.size());
+          c.replans = res.replans;
+          cells[slot] = c;
+          const std::size_t d = ++done;
+          if (options.progress) {
+            std::lock_guard<std::mutex> lock(mu);
+            options.progress(d);
+          }
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
-        next = indices.size();
+        next = units.size();
         return;
-      }
-      const std::size_t d = ++done;
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(mu);
-        options.progress(d);
       }
     }
   };
-  const unsigned threads = std::max(1u, options.threads);
   std::vector<std::thread> pool;
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
