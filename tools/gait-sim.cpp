@@ -1,17 +1,24 @@
 // gait-sim: closed-loop push simulation, strategy comparison and recovery maps.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <thread>
 
 #include "gaitkit/io/cli.h"
 #include "gaitkit/io/csv.h"
+#include "gaitkit/io/interrupt.h"
 #include "gaitkit/io/output.h"
+#include "gaitkit/io/progress.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/sweep.h"
+#include "gaitkit/sim/sweep_part.h"
 
 namespace {
 
@@ -125,14 +132,15 @@ struct RunCommand {
   }
 };
 
-// gait-sim sweep: a recovery map over a grid of pushes.
+// gait-sim sweep: a recovery map over a grid of pushes, or one shard of it.
 struct SweepCommand {
   Common c;
   std::string impulse = "20", onset = "0", direction = "0", duration = "0.1", lpf_list, poles_list, map_out = "-";
-  std::string profile = "rectangle";
+  std::string profile = "rectangle", shard_text;
   int ref_step = 3;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  bool quiet = false, full_length = false;
+  bool quiet = false, full_length = false, resume = false;
+  double progress_interval = 10;
 
   void add(CLI::App* sweep) {
     c.add(sweep, true);
@@ -145,14 +153,20 @@ struct SweepCommand {
     sweep->add_option("--sweep-poles", poles_list, "sweep pole triples 'a,b,c;a,b,c;...'");
     sweep->add_option("--reference-step", ref_step, "onsets are relative to the single support on this step");
     sweep->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+    sweep->add_option("--shard", shard_text,
+                      "run shard i/N only (cells i, i+N, ...; 0 <= i < N) and write a part for gait-sim merge");
+    sweep->add_flag("--resume", resume,
+                    "continue from OUTPUT.resume, the state an interrupted run (SIGINT, SIGTERM) saved: run only the "
+                    "missing cells");
+    sweep->add_flag("--full-length", full_length, "run every cell to its end or fall (no early stop; the same map)");
     sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
-    sweep->add_flag("--full-length", full_length, "run every cell to its end or fall (no early stop; same map)");
-    sweep->add_option("-o,--output", map_out, "map CSV, or - for stdout (default)");
+    sweep->add_option("--progress-interval", progress_interval,
+                      "seconds between progress lines when stderr is not a terminal (default 10)")
+        ->check(CLI::NonNegativeNumber);
+    sweep->add_option("-o,--output", map_out, "map CSV (a part CSV with --shard), or - for stdout (default)");
   }
 
-  int operator()() {
-    const plan::Footsteps walk = plan::load_footsteps(c.walk);
-    const robot::Robot robot = robot::load_robot(c.robot);
+  sim::SweepAxes axes_of(const plan::Footsteps& walk) const {
     sim::SweepAxes axes;
     const auto range = [](const char* flag, const std::string& text) {
       return io::for_flag(flag, [&] { return sim::parse_range(text); });
@@ -172,31 +186,96 @@ struct SweepCommand {
       while (std::getline(ss, triple, ';')) axes.poles.push_back(parse_poles(triple));
     }
     axes.strategy.clear();
-    {
-      std::stringstream ss(c.strategy);
-      std::string s;
-      while (std::getline(ss, s, ','))
-        axes.strategy.push_back(io::for_flag("--strategy", [&] { return sim::strategy_from_string(s); }));
-    }
+    std::stringstream ss(c.strategy);
+    std::string st;
+    while (std::getline(ss, st, ','))
+      axes.strategy.push_back(io::for_flag("--strategy", [&] { return sim::strategy_from_string(st); }));
     axes.reference_step = ref_step;
-    {
-      const plan::Plan plan = plan::plan_analytic(walk);
-      io::for_flag("--reference-step", [&] { sim::reference_onset(plan, ref_step); });
-      io::for_flag("--dt", [&] { sim::check_control_period(plan, c.dt); });
-    }
+    const plan::Plan plan = plan::plan_analytic(walk);
+    io::for_flag("--reference-step", [&] { sim::reference_onset(plan, ref_step); });
+    io::for_flag("--dt", [&] { sim::check_control_period(plan, c.dt); });
+    io::for_flag("--onset", [&] { sim::check_sweep_onsets(plan, axes); });
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
+    return axes;
+  }
+
+  int operator()() {
+    const plan::Footsteps walk = plan::load_footsteps(c.walk);
+    const robot::Robot robot = robot::load_robot(c.robot);
+    const sim::SweepAxes axes = axes_of(walk);
+    const sim::SimConfig base = c.config();
+    const std::size_t total = sim::sweep_size(axes);
+    const bool sharded = !shard_text.empty();
+    const sim::Shard shard = sharded ? io::for_flag("--shard", [&] { return sim::parse_shard(shard_text); }) : sim::Shard{};
+    const std::string fingerprint = sim::sweep_fingerprint(walk, robot, axes, base);
+    const std::string state_path = map_out + ".resume";
+    if (resume && map_out == "-") throw InputError("--resume: needs -o FILE (the resume state is FILE.resume)");
+    std::vector<sim::SweepCell> cells;  // done, by index
+    if (resume && std::filesystem::exists(state_path))
+      cells = sim::resumed_cells(sim::load_sweep_part(state_path), fingerprint, total, shard);
+    std::vector<std::size_t> todo;
+    {
+      std::size_t r = 0;
+      for (std::size_t i : sim::shard_cells(total, shard)) {
+        while (r < cells.size() && cells[r].index < i) ++r;
+        if (r == cells.size() || cells[r].index != i) todo.push_back(i);
+      }
+    }
     io::OutputFile out(map_out);
+    io::Progress progress(stderr, "gait-sim sweep", cells.size() + todo.size(), cells.size(), ::isatty(2) == 1,
+                          progress_interval);
+    io::InterruptScope interrupt;
     sim::SweepOptions opt;
     opt.threads = threads;
     opt.early_stop = !full_length;
-    const std::size_t total = sim::sweep_size(axes);
-    opt.progress = [&](std::size_t done) {
-                                        if (quiet) return;
-                                        if (done % std::max<std::size_t>(1, total / 100) == 0 || done == total)
-                                          std::fprintf(stderr, "\rgait-sim sweep: %zu/%zu cells (%3.0f%%)%s", done, total,
-                                                       100.0 * double(done) / double(total), done == total ? "\n" : "");
-                                      };
-    const auto cells = sim::run_sweep_cells(walk, robot, axes, c.config(), sim::shard_cells(total, {}), opt);
+    opt.interrupt = &io::InterruptScope::flag();
+    if (!quiet) opt.progress = [&](std::size_t done) { progress.update(done); };
+    std::vector<sim::SweepCell> fresh = sim::run_sweep_cells(walk, robot, axes, base, todo, opt);
+    if (!quiet) progress.finish();
+    cells.insert(cells.end(), fresh.begin(), fresh.end());
+    std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+    sim::SweepPart part{fingerprint, total, shard, true, std::move(cells), map_out};
+    if (const int sig = io::InterruptScope::signal()) {
+      part.complete = false;
+      const std::size_t n = part.rows.size(), of = sim::shard_cells(total, shard).size();
+      if (map_out == "-") {
+        std::fprintf(stderr, "gait-sim sweep: interrupted by %s: %zu of %zu cells done and lost (-o - keeps no resume state)\n",
+                     io::signal_name(sig).c_str(), n, of);
+      } else {
+        io::OutputFile state(state_path);
+        sim::write_sweep_part(part, state);
+        state.commit();
+        std::fprintf(stderr, "gait-sim sweep: interrupted by %s: %zu of %zu cells saved in %s; the same command with --resume finishes it\n",
+                     io::signal_name(sig).c_str(), n, of, state_path.c_str());
+      }
+      return io::exit_status_for_signal(sig);  // (the output's temporary file goes with `out`)
+    }
+    if (sharded)
+      sim::write_sweep_part(part, out);
+    else
+      sim::write_sweep_csv(part.rows, out);
+    out.commit();
+    if (map_out != "-") std::filesystem::remove(state_path);
+    return 0;
+  }
+};
+
+// gait-sim merge: the map of a sharded sweep from its parts.
+struct MergeCommand {
+  std::vector<std::string> parts;
+  std::string map_out = "-";
+
+  void add(CLI::App* app) {
+    app->add_option("PART", parts, "the parts of one sweep (gait-sim sweep --shard i/N -o PART), every shard once")
+        ->required();
+    app->add_option("-o,--output", map_out, "map CSV, or - for stdout (default)");
+  }
+
+  int operator()() {
+    std::vector<sim::SweepPart> loaded;
+    for (const auto& p : parts) loaded.push_back(sim::load_sweep_part(p));
+    const std::vector<sim::SweepCell> cells = sim::merge_sweep_parts(loaded);
+    io::OutputFile out(map_out);
     sim::write_sweep_csv(cells, out);
     out.commit();
     return 0;
@@ -213,18 +292,25 @@ int main(int argc, char** argv) {
         "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
         "      -o log.csv --summary summary.json\n"
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
-        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"};
+        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
+        "      --onset 0:0.8:50 --shard 0/2 -o part-0.csv    # and --shard 1/2 -o part-1.csv elsewhere\n"
+        "  gait-sim merge part-0.csv part-1.csv -o map.csv\n"};
     app.require_subcommand(1);
     RunCommand run;
     SweepCommand sweep;
+    MergeCommand merge;
     CLI::App* run_app = app.add_subcommand("run", "simulate one walk with an optional push");
     run.add(run_app);
-    sweep.add(app.add_subcommand("sweep", "recovery map over a grid of pushes"));
+    CLI::App* sweep_app = app.add_subcommand("sweep", "recovery map over a grid of pushes (or one shard of it)");
+    sweep.add(sweep_app);
+    CLI::App* merge_app = app.add_subcommand("merge", "the map of a sharded sweep from its parts");
+    merge.add(merge_app);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e) == 0 ? 0 : io::kExitInput;
     }
-    return *run_app ? run() : sweep();
+    return *run_app ? run() : *sweep_app ? sweep() : merge();
   });
 }
