@@ -24,11 +24,12 @@ install(DIRECTORY gaitkit/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitkit FILES
 
 # The build in sweep fingerprints (sim/sweep_part.h): the project version and the git
 # revision at configure time (with -dirty for uncommitted changes; the version alone when
-# the source is not a git checkout). Only sweep_part.cpp sees them.
+# the source is not a git checkout), in a generated source of their own (rewritten only
+# when they change, so that nothing else recompiles).
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
   OUTPUT_VARIABLE GAITKIT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE GAITKIT_GIT_RC)
 if(NOT GAITKIT_GIT_RC EQUAL 0 OR GAITKIT_GIT_REVISION STREQUAL "")
   set(GAITKIT_GIT_REVISION "${PROJECT_VERSION}")
 endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/gaitkit/sim/sweep_part.cpp PROPERTIES COMPILE_DEFINITIONS
-  "GAITKIT_VERSION=\"${PROJECT_VERSION}\";GAITKIT_BUILD_ID=\"${GAITKIT_GIT_REVISION}\"")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+target_sources(gaitkit PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)

@@ -709,7 +709,7 @@ TEST(SimProperties, SweepCellsAreTheSingleSimulations) {
     const auto push = sim::SimPush::with_impulse(c.impulse, t_ref + 0.15, 0.12, -60 * kPi / 180, sim::Profile::HalfSine);
     const auto res = sim::simulate(short_walk(), test_robot(), push, sim::SimConfig{});
     EXPECT_EQ(c.recovered, res.recovered) << c.impulse;
-    EXPECT_EQ(c.fall_time, res.fall_time ? *res.fall_time : -1.0) << c.impulse;
+    EXPECT_EQ(c.fall_time, res.fall_time) << c.impulse;
     EXPECT_EQ(c.peak_zmp_deviation, res.peak_zmp_deviation) << c.impulse;
     EXPECT_EQ(c.modified_steps, int(res.modified_steps.size())) << c.impulse;
     EXPECT_EQ(c.replans, res.replans) << c.impulse;

@@ -59,8 +59,9 @@ SimPush SimPush::with_impulse(double impulse, double onset, double duration, dou
 
 void check_push_onset(const plan::Plan& plan, double onset, const std::string& detail) {
   if (onset >= plan.t_begin() && onset < plan.t_end()) return;
-  throw InputError("a push at " + io::format_number(onset) + " s" + detail + " starts outside the walk [" +
-                   io::format_number(plan.t_begin()) + ", " + io::format_number(plan.t_end()) + ") s");
+  const auto ns = [](double t) { return io::format_number(std::round(t * 1e9) / 1e9); };  // times to the ns
+  throw InputError("a push at " + ns(onset) + " s" + detail + " starts outside the walk [" + ns(plan.t_begin()) + ", " +
+                   ns(plan.t_end()) + ") s");
 }
 
 SimPush sim_push_from_document(const io::Document& doc, const std::string& path, const plan::Plan& plan) {

@@ -12,17 +12,7 @@
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/summary.h"
 
-#ifndef GAITKIT_VERSION
-#define GAITKIT_VERSION "unknown"
-#endif
-#ifndef GAITKIT_BUILD_ID
-#define GAITKIT_BUILD_ID GAITKIT_VERSION
-#endif
-
 namespace gaitkit::sim {
-
-std::string build_version() { return GAITKIT_VERSION; }
-std::string build_id() { return GAITKIT_BUILD_ID; }
 
 std::string fnv1a64_hex(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;

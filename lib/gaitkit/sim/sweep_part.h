@@ -40,7 +40,8 @@ struct SweepPart {
   std::string source = "<part>";
 };
 
-/// The project version and the build id compiled in ("0.1.0", "5ced468abcde" or the version).
+/// The project version and the build id compiled in ("0.1.0"; "5ced468abcde", the git
+/// revision at configure time, or the version). Generated from cmake/build_info.cpp.in.
 std::string build_version();
 std::string build_id();
 
