@@ -23,3 +23,15 @@ install(TARGETS gaitkit EXPORT gaitkitTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY gaitkit/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitkit FILES_MATCHING PATTERN "*.h")
+
+# The build in sweep fingerprints (sim/sweep_part.h): the project version and the git
+# revision at configure time (with -dirty for uncommitted changes; the version alone when
+# the source is not a git checkout), in a generated source of their own (rewritten only
+# when they change, so that nothing else recompiles).
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
+  OUTPUT_VARIABLE GAITKIT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE GAITKIT_GIT_RC)
+if(NOT GAITKIT_GIT_RC EQUAL 0 OR GAITKIT_GIT_REVISION STREQUAL "")
+  set(GAITKIT_GIT_REVISION "${PROJECT_VERSION}")
+endif()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/build_info.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp @ONLY)
+target_sources(gaitkit PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
