@@ -7,6 +7,7 @@
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
 #include "gaitkit/io/text.h"
+#include "gaitkit/io/time_grid.h"
 #include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/lipm_plant.h"
 #include "gaitkit/sim/reach.h"
@@ -86,6 +87,7 @@ SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, cons
   reset(plant);
   const double t_final = plan_.t_end() + cfg_.settle;
   const std::size_t n_ticks = std::size_t(std::llround(t_final / cfg_.dt)) + 1;
+  const io::TimeGrid grid(cfg_.dt);  // reported times: k dt at dt's precision
   for (std::size_t k = 0; k < n_ticks; ++k) {
     const double t = double(k) * cfg_.dt;
     const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
@@ -95,9 +97,12 @@ SimResult ClosedLoop::run(Plant& plant, const std::optional<SimPush>& push, cons
     react(plant, t);
     feedback();
     actuate(plant, t, F);
-    log(plant, t, F, sink);
+    log(plant, t, sink ? grid.at(std::int64_t(k)) : t, F, sink);
     res_.ticks = k + 1;
-    if (judge(t, k + 1 == n_ticks)) break;
+    if (judge(t, k + 1 == n_ticks)) {
+      res_.fall_time = grid.at(std::int64_t(k));
+      break;
+    }
   }
   res_.final_walk = walk_;
   if (!res_.fall_time) {
@@ -241,11 +246,12 @@ void ClosedLoop::actuate(Plant& plant, double t, const Eigen::Vector3d& push) {
 }
 
 // --- log: the tick record and the peaks
-void ClosedLoop::log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink) {
+void ClosedLoop::log(const Plant& plant, double t, double t_reported, const Eigen::Vector3d& push,
+                     const TickSink& sink) {
   (void)plant;
   const plan::PlanState& id = now_.ideal;
   const plan::Segment& seg = plan_.segments()[id.segment];
-  tk_.t = t;
+  tk_.t = t_reported;
   tk_.phase = seg.spec.phase;
   tk_.step = seg.spec.step;
   tk_.push = push;

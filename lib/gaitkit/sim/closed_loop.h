@@ -113,7 +113,8 @@ class ClosedLoop {
   void react(Plant& plant, double t);
   void feedback();
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
-  void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
+  /// t_reported: t as the log shows it (k dt at dt's precision, io::TimeGrid)
+  void log(const Plant& plant, double t, double t_reported, const Eigen::Vector3d& push, const TickSink& sink);
   bool judge(double t, bool last_tick);
 
   // set-up
