@@ -7,7 +7,16 @@ add_custom_command(OUTPUT ${SCHEMAS_CPP}
   DEPENDS ${GAITKIT_SCHEMAS} ${PROJECT_SOURCE_DIR}/cmake/embed_schemas.cmake
   COMMENT "Embedding JSON schemas")
 
-add_library(gaitkit ${GAITKIT_SOURCES} ${SCHEMAS_CPP})
+# The version source is regenerated on every build (written only when it changes).
+set(VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(gaitkit_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION} -DOUT=${VERSION_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${VERSION_CPP}
+  COMMENT "Version string")
+
+add_library(gaitkit ${GAITKIT_SOURCES} ${SCHEMAS_CPP} ${VERSION_CPP})
+add_dependencies(gaitkit gaitkit_version)
 add_library(gaitkit::gaitkit ALIAS gaitkit)
 target_include_directories(gaitkit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

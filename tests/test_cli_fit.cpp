@@ -179,15 +179,15 @@ TEST(FitCli, AnOptionOfAnotherProblemIsAUsageError) {
       {"joint --target fext", "--target: joint targets: expected auto or a comma list of zmp_cmd, zmp, com; got 'fext'"},
       {"joint --loss banana", "--loss: robust loss: expected huber[:scale], cauchy[:scale] or none, got 'banana'"},
       {"lpf --loss huber:0", "--loss: robust loss: expected a positive scale after ':', got '0'"},
-      {"lpf --window 3", "--window: time window: expected a:b in seconds (either may be empty), got '3'"},
-      {"lpf --window 3:1", "--window: time window: expected a < b, got '3:1'"},
+      {"lpf --time-window 3", "--time-window: time window: expected a:b in seconds (either may be empty), got '3'"},
+      {"lpf --time-window 3:1", "--time-window: time window: expected a < b, got '3:1'"},
   };
   for (const auto& [args, message] : cases) {
     const std::string problem = args.substr(0, args.find(' '));
     const auto r = test::run(q(test::tool("gait-fit")) + " " + problem + " " + q(log) + args.substr(problem.size()) +
                              " -q -o " + q(dir / "out.json") + " --residuals " + q(dir / "res.csv"));
     EXPECT_EQ(r.exit_code, 2) << args;
-    EXPECT_EQ(r.err, message + "\n") << args;
+    EXPECT_EQ(r.err, (message.rfind("gait-fit: ", 0) == 0 ? message : "gait-fit: " + message) + "\n") << args;
     EXPECT_FALSE(fs::exists(dir / "out.json")) << args;
     EXPECT_FALSE(fs::exists(dir / "res.csv")) << args;
   }

@@ -109,7 +109,7 @@ TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
     test::write_file(tmp / "plan.json", c.text);
     const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " plan.json -o out.csv --json out.json");
     EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
-    EXPECT_EQ(r.err.rfind(c.expected_message, 0), 0u) << c.name << ": got '" << r.err << "'";
+    EXPECT_EQ(r.err.rfind("gait-plan: " + c.expected_message, 0), 0u) << c.name << ": got '" << r.err << "'";
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.name << ": not one line: " << r.err;
     std::size_t files = 0;
     for (const auto& e : fs::directory_iterator(tmp.path())) files += e.path().filename() != "plan.json";
@@ -124,7 +124,7 @@ TEST(GaitPlanCli, PreviewOfANonRestPlanNamesTheFlag) {
   test::write_file(tmp / "s.json", j.dump());
   const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " s.json --method preview -o out.csv");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "s.json: /start/phase: --method preview needs a \"rest\" plan\n");
+  EXPECT_EQ(r.err, "gait-plan: s.json: /start/phase: --method preview needs a \"rest\" plan\n");
   EXPECT_FALSE(fs::exists(tmp / "out.csv"));
 }
 
@@ -151,5 +151,5 @@ TEST(GaitPlanCli, UsageErrorsExit2) {
   EXPECT_EQ(test::run(gait_plan() + " x.json --dt -1").exit_code, 2);
   const auto r = test::run(gait_plan() + " /nonexistent/plan.json");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "/nonexistent/plan.json: cannot open file\n");
+  EXPECT_EQ(r.err, "gait-plan: /nonexistent/plan.json: cannot open file\n");
 }

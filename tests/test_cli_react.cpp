@@ -115,7 +115,7 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
       {test::walk_json(2, "single").dump(), "", 3,
        "gait-react: numerical failure: foot-placement QP needs at least two free steps, got 1 (with one, M Q^-1 M^T is "
        "singular: ERRATA E7)"},
-      {single_doc().dump(), "--weights 1,-2,1,1", 2, "--weights: weights must be positive, got -2.000000"},
+      {single_doc().dump(), "--weights 1,-2,1,1", 2, "--weights: weights must be positive, got -2"},
       {single_doc().dump(), "--weights 1,2", 2, "--weights: expected 4 weights (one per free step), got 2"},
       {single_doc().dump(), "--weights 1,x,1,1", 2, "--weights: 'x' is not a number"},
       {qp_doc({1, 2}).dump(), "", 2, "walk.json: /qp/weights: expected 4 weights (one per free step), got 2"},
@@ -126,7 +126,7 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
   for (const auto& c : cases) {
     const auto o = run_in(c.doc, c.args);
     EXPECT_EQ(o.code, c.code) << c.args << ": " << o.err;
-    EXPECT_EQ(o.err, c.message + "\n") << c.args;
+    EXPECT_EQ(o.err, (c.message.rfind("gait-react: ", 0) == 0 ? c.message : "gait-react: " + c.message) + "\n") << c.args;
     EXPECT_FALSE(o.left_output) << c.args;
   }
 }

@@ -55,7 +55,7 @@ TEST(GaitSimCli, BadInputExits2WithMessage) {
     const auto r = test::run("cd " + tmp.path().string() + " && " + sim_tool() + " run " + walkp + " --robot " + robotp +
                              " --push push.json -o log.csv " + c.extra);
     EXPECT_EQ(r.exit_code, 2) << c.push << ": " << r.err;
-    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << "got: " << r.err;
+    EXPECT_EQ(r.err.rfind("gait-sim: " + c.message, 0), 0u) << "got: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
   test::write_file(tmp / "robot.json", R"({"schema":"gaitkit.robot/1"})");
@@ -89,7 +89,7 @@ TEST(GaitSimCli, FlagErrorsNameTheFlag) {
   for (const auto& c : cases) {
     const auto r = test::run(c.command);
     EXPECT_EQ(r.exit_code, 2) << c.command << ": " << r.err;
-    EXPECT_EQ(r.err, c.message) << c.command;
+    EXPECT_EQ(r.err, "gait-sim: " + c.message) << c.command;
     EXPECT_FALSE(std::filesystem::exists(tmp / "map.csv"));
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }

@@ -4,6 +4,8 @@
 // polygon, exact CSV round trip and located errors.
 #include <gtest/gtest.h>
 
+#include "gaitkit/io/time_grid.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -581,10 +583,12 @@ TEST(SimProperties, EveryLoggedValueIsFiniteAndTicksAreOnTheGrid) {
   for (const SimRun& r : sim_runs()) {
     SCOPED_TRACE(r.name);
     ASSERT_EQ(r.ticks.size(), r.res.ticks);
+    const io::TimeGrid grid(r.cfg.dt);
     for (std::size_t k = 0; k < r.ticks.size(); ++k) {
       const auto row = tick_row(r.ticks[k]);
       for (std::size_t i = 0; i < row.size(); ++i) ASSERT_TRUE(std::isfinite(row[i])) << "tick " << k << " cell " << i;
-      ASSERT_EQ(r.ticks[k].t, double(k) * r.cfg.dt) << "tick " << k;
+      ASSERT_EQ(r.ticks[k].t, grid.at(std::int64_t(k))) << "tick " << k;  // k dt at dt's precision
+      ASSERT_NEAR(r.ticks[k].t, double(k) * r.cfg.dt, 1e-12) << "tick " << k;
     }
     EXPECT_TRUE(std::isfinite(r.res.peak_zmp_deviation) && std::isfinite(r.res.peak_cog_deviation));
   }

@@ -588,7 +588,7 @@ class RobotErrors : public ::testing::Test {
   void expect_error(const std::string& args, const std::string& message) {
     const auto res = run(gait_robot() + " " + args);
     EXPECT_EQ(res.exit_code, 2) << args << "\n" << res.err;
-    EXPECT_EQ(res.err, message + "\n") << args;
+    EXPECT_EQ(res.err, "gait-robot: " + message + "\n") << args;
     EXPECT_EQ(res.out, "");
   }
   std::string soles() const { return " --sole r_foot:0,0,-0.1:0.2x0.1 --sole l_foot:0,0,-0.1:0.2x0.1"; }
@@ -646,7 +646,7 @@ TEST_F(RobotErrors, MalformedUrdfGivesUrdfdomsMessage) {
   // Standard input is named <stdin>.
   const auto res = run(gait_robot() + " describe -", "<robot");
   EXPECT_EQ(res.exit_code, 2);
-  EXPECT_EQ(res.err.rfind("<stdin>: malformed URDF: ", 0), 0u) << res.err;
+  EXPECT_EQ(res.err.rfind("gait-robot: <stdin>: malformed URDF: ", 0), 0u) << res.err;
 }
 
 TEST_F(RobotErrors, ZeroMass) {
@@ -672,7 +672,7 @@ TEST_F(RobotErrors, BadSoleArguments) {
   write_file(rsdf, "<robot><planar_surface");
   const auto res = run(gait_robot() + " describe " + urdf() + " --sole-file " + rsdf + " --sole l_foot:0,0,-0.1:0.2x0.1");
   EXPECT_EQ(res.exit_code, 2);
-  EXPECT_EQ(res.err.rfind(rsdf + ": malformed XML: ", 0), 0u) << res.err;
+  EXPECT_EQ(res.err.rfind("gait-robot: " + rsdf + ": malformed XML: ", 0), 0u) << res.err;
 }
 
 TEST_F(RobotErrors, CheckRejectsInconsistentDocuments) {

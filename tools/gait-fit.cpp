@@ -1,6 +1,7 @@
 // gait-fit: identify the estimator LPF cut-off and the feedback poles from push logs.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <functional>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "gaitkit/fit/log.h"
 #include "gaitkit/fit/problems.h"
 #include "gaitkit/io/cli.h"
+#include "gaitkit/io/cli11.h"
 #include "gaitkit/io/output.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
@@ -20,81 +22,132 @@ namespace {
 using fit::ProblemKind;
 
 struct Args {
-  std::string problem;
   std::vector<std::string> logs;
   std::string robot_file, walk_file, map_arg, out = "-", residuals, loss = "huber", target = "auto", shape = "auto";
-  std::string window, zmp_source = "auto", gains = "sampled", cmd_timing = "before";
+  std::string time_window, zmp_source = "auto", gains = "sampled", cmd_timing = "before";
   bool no_sidecar = false, delay = false, no_push_check = false, quiet = false;
   double max_delay = 0.05, push_threshold = 0, max_rel = 0.5, shooting = 0.5;
   int max_iter = 100, zmp_lag = 1;
-  /// the options of some problems only (the others apply to every problem)
-  std::vector<std::pair<CLI::Option*, std::vector<ProblemKind>>> scoped;
 };
 
-void declare(CLI::App& app, Args& a) {
-  auto only = [&](CLI::Option* o, std::vector<ProblemKind> problems) { a.scoped.push_back({o, std::move(problems)}); };
-  const std::vector<ProblemKind> lpf{ProblemKind::Lpf}, joint{ProblemKind::Joint};
-  const std::vector<ProblemKind> feedback{ProblemKind::Poles, ProblemKind::Joint};
-  app.add_option("PROBLEM", a.problem, "lpf, poles or joint")->required()->check(CLI::IsMember({"lpf", "poles", "joint"}));
-  app.add_option("LOG", a.logs, "log CSV files (several logs share the parameters)")->required();
+const ProblemKind kProblems[] = {ProblemKind::Lpf, ProblemKind::Poles, ProblemKind::Joint};
+
+struct Problem {
+  const char* summary;  ///< one line for the list of problems
+  const char* help;     ///< the subcommand's description and example (the footer of its --help)
+};
+
+Problem problem_text(ProblemKind kind) {
+  switch (kind) {
+    case ProblemKind::Lpf:
+      return {"estimator LPF cut-off g_LPF of (25) (and a pure delay with --delay)",
+              "Cut-off g_LPF of the estimator's low-pass filter (25) (and a pure delay with --delay): the exact\n"
+              "discrete filter applied to the raw F_ext (24) rebuilt from the logged sensors, fitted to the logged\n"
+              "filtered F_ext (or p_dis).\n\n"
+              "Example:\n"
+              "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+              "      --strategy feedback --force-noise 3 --imu-noise 0.05 -o log.csv\n"
+              "  gait-fit lpf log.csv -o lpf.json"};
+    case ProblemKind::Poles:
+      return {"feedback poles from x_dis, xdot_dis, p_dis and the commanded ZMP",
+              "Feedback poles (gains (6)-(9)) from the logged x_dis, xdot_dis, p_dis and the commanded ZMP.\n\n"
+              "Example:\n"
+              "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+              "      --strategy feedback --force-noise 3 --imu-noise 0.05 -o log.csv\n"
+              "  gait-fit poles log.csv -o poles.json"};
+    default:
+      return {"output error: estimator + feedback (+ LIPM) simulated from the logged sensors",
+              "Output error: estimator + feedback (+ LIPM) simulated from the logged sensors, fitted to the ZMP\n"
+              "command (zmp_cmd), the measured ZMP (zmp) or the COG (com); several logs share the parameters.\n\n"
+              "Example:\n"
+              "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+              "      --strategy feedback --force-noise 3 --imu-noise 0.05 -o log.csv\n"
+              "  gait-fit joint log.csv -o fit.json --residuals res.csv\n"
+              "  scripts/plot-fit res.csv --fit fit.json -o fit.png"};
+  }
+}
+
+using Subcommands = std::array<CLI::App*, 3>;  // by ProblemKind, in kProblems' order
+
+// Options of every problem.
+void declare_common(CLI::App& app, Args& a) {
+  using io::cli::non_negative, io::cli::positive;
+  app.add_option("LOG", a.logs, "log CSV files (several logs share the parameters)")->required()->default_str("");
   app.add_option("--robot", a.robot_file, "robot document (gaitkit.robot/1); default: the sidecar's");
   app.add_option("--walk", a.walk_file, "the walk (gaitkit.footsteps/1): COG heights, omega, gravity; default: the sidecar's");
   app.add_option("--map", a.map_arg, "column map: gaitkit.logmap/1 file, or signal=column[:unit][*scale],...");
   app.add_flag("--no-sidecar", a.no_sidecar, "ignore LOG.meta.json");
-  app.add_option("-o,--output", a.out, "fit document (gaitkit.fit/1), or - for stdout (default)");
+  app.add_option("-o,--output", a.out, "fit document (gaitkit.fit/1), or - for stdout");
   app.add_option("--residuals", a.residuals, "residual CSV: measured, fitted and residual per channel");
   app.add_option("--loss", a.loss, "robust loss: huber[:k] (default k 1.345), cauchy[:k] (2.385) or none; k in robust sigmas");
-  only(app.add_option("--target", a.target,
-                      "lpf: auto, fext or pdis; joint: auto (zmp_cmd if logged, else zmp, else com) or a list of "
-                      "zmp_cmd|zmp, com"),
-       {ProblemKind::Lpf, ProblemKind::Joint});
-  only(app.add_option("--zmp-lag", a.zmp_lag, "joint --target zmp: samples from a ZMP command to its measurement (gait-sim: 1)")
-           ->check(CLI::NonNegativeNumber),
-       joint);
-  only(app.add_option("--zmp-source", a.zmp_source,
-                      "joint --target zmp: measured ZMP from the ankle wrenches and the walk's contacts (wrenches), "
-                      "the log's zmp columns (log), or auto (wrenches when the walk is known)")
-           ->check(CLI::IsMember({"auto", "wrenches", "log"})),
-       joint);
-  only(app.add_option("--shooting", a.shooting,
-                      "joint --target com: restart the simulated COG from the logged state every so many s (0: never)")
-           ->check(CLI::NonNegativeNumber),
-       joint);
-  only(app.add_option("--gains", a.gains,
-                      "poles, joint: poles -> gains of the controller: sampled (sampled-data gains placing the poles "
-                      "exactly at the control period, as gait-sim) or continuous (formula (9))")
-           ->check(CLI::IsMember({"sampled", "continuous"})),
-       feedback);
-  only(app.add_option("--cmd-timing", a.cmd_timing,
-                      "poles, joint: the logged ZMP command is p_ideal + pd before (gait-sim) or after the tick's "
-                      "update pd += u dt")
-           ->check(CLI::IsMember({"before", "after"})),
-       feedback);
-  only(app.add_flag("--delay", a.delay, "lpf: also fit a pure delay (whole samples, 0..--max-delay)"), lpf);
-  only(app.add_option("--max-delay", a.max_delay, "lpf: longest delay scanned, s")->check(CLI::NonNegativeNumber), lpf);
-  only(app.add_option("--shape", a.shape, "poles, joint: real, complex (one conjugate pair) or auto (both, lower cost)")
-           ->check(CLI::IsMember({"auto", "real", "complex"})),
-       feedback);
-  app.add_option("--window", a.window, "fit only samples with a <= t <= b: a:b (s)");
-  only(app.add_flag("--no-push-check", a.no_push_check, "poles, joint: report the poles even when no push is detected"),
-       feedback);
+  app.add_option("--time-window", a.time_window, "fit only samples with a <= t <= b: a:b (s, either may be empty)");
   app.add_option("--push-threshold", a.push_threshold, "push detection threshold on the 50 ms mean of F_ext, N (0: auto)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative());
   app.add_option("--max-rel-std", a.max_rel, "a parameter whose std exceeds this fraction of its value is not identified")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-iterations", a.max_iter, "Ceres iterations per solve")->check(CLI::PositiveNumber);
+      ->check(positive());
+  app.add_option("--max-iterations", a.max_iter, "Ceres iterations per solve")->check(io::cli::integer_at_least(1));
   app.add_flag("-q,--quiet", a.quiet, "no progress on stderr");
 }
 
-// An option of another problem would be ignored: a usage error.
-void check_scope(const Args& a, ProblemKind kind) {
-  for (const auto& [option, problems] : a.scoped)
-    if (option->count() > 0 && std::find(problems.begin(), problems.end(), kind) == problems.end())
-      throw InputError(std::string("gait-fit: ") + option->get_name() + " is an option of the " +
-                       fit::to_string(problems[0]) +
-                       (problems.size() > 1 ? std::string(" and ") + fit::to_string(problems[1]) + " problems"
-                                            : std::string(" problem")) +
-                       ", not of " + fit::to_string(kind));
+// The options of some problems only, on those problems' subcommands.
+void declare_scoped(const Subcommands& sub, Args& a) {
+  using io::cli::non_negative;
+  CLI::App *lpf = sub[0], *poles = sub[1], *joint = sub[2];
+  lpf->add_option("--target", a.target, "auto, fext (the filtered F_ext) or pdis (its ZMP equivalent p_dis)");
+  joint->add_option("--target", a.target, "auto (zmp_cmd if logged, else zmp, else com) or a list of zmp_cmd|zmp, com");
+  joint->add_option("--zmp-lag", a.zmp_lag, "--target zmp: samples from a ZMP command to its measurement (gait-sim: 1)")
+      ->check(io::cli::integer_at_least(0));
+  joint->add_option("--zmp-source", a.zmp_source,
+                    "--target zmp: measured ZMP from the ankle wrenches and the walk's contacts (wrenches), the log's "
+                    "zmp columns (log), or auto (wrenches when the walk is known)")
+      ->check(CLI::IsMember({"auto", "wrenches", "log"}));
+  joint->add_option("--shooting", a.shooting,
+                    "--target com: restart the simulated COG from the logged state every so many s (0: never)")
+      ->check(non_negative());
+  for (CLI::App* s : {poles, joint}) {
+    s->add_option("--gains", a.gains,
+                  "poles -> gains of the controller: sampled (sampled-data gains placing the poles exactly at the "
+                  "control period, as gait-sim) or continuous (formula (9))")
+        ->check(CLI::IsMember({"sampled", "continuous"}));
+    s->add_option("--cmd-timing", a.cmd_timing,
+                  "the logged ZMP command is p_ideal + pd before (gait-sim) or after the tick's update pd += u dt")
+        ->check(CLI::IsMember({"before", "after"}));
+    s->add_option("--shape", a.shape, "real, complex (one conjugate pair) or auto (both, lower cost)")
+        ->check(CLI::IsMember({"auto", "real", "complex"}));
+    s->add_flag("--no-push-check", a.no_push_check, "report the poles even when no push is detected");
+  }
+  lpf->add_flag("--delay", a.delay, "also fit a pure delay (whole samples, 0..--max-delay)");
+  lpf->add_option("--max-delay", a.max_delay, "longest delay scanned, s")->check(non_negative());
+}
+
+Subcommands declare(CLI::App& app, Args& a) {
+  Subcommands sub{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const ProblemKind kind = kProblems[i];
+    sub[i] = app.add_subcommand(fit::to_string(kind), problem_text(kind).summary);
+    sub[i]->footer(problem_text(kind).help);
+    sub[i]->allow_extras();  // an option of another problem: named by check_scope
+    declare_common(*sub[i], a);
+  }
+  declare_scoped(sub, a);
+  return sub;
+}
+
+// An option of another problem would be ignored: a usage error that says whose it is.
+void check_scope(const Subcommands& sub, CLI::App* chosen, ProblemKind kind) {
+  const std::vector<std::string> extra = chosen->remaining();
+  if (extra.empty()) return;
+  const std::string arg = extra.front(), name = arg.substr(0, arg.find('='));
+  std::vector<ProblemKind> owners;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (sub[i] != chosen && name.rfind("-", 0) == 0 && sub[i]->get_option_no_throw(name)) owners.push_back(kProblems[i]);
+  if (owners.empty())
+    throw InputError(std::string("gait-fit ") + fit::to_string(kind) + ": unexpected argument " + arg +
+                     " (gait-fit " + fit::to_string(kind) + " --help lists the options)");
+  throw InputError(std::string("gait-fit: ") + name + " is an option of the " + fit::to_string(owners[0]) +
+                   (owners.size() > 1 ? std::string(" and ") + fit::to_string(owners[1]) + " problems"
+                                      : std::string(" problem")) +
+                   ", not of " + fit::to_string(kind));
 }
 
 fit::FitOptions options(const Args& a, ProblemKind kind) {
@@ -103,7 +156,7 @@ fit::FitOptions options(const Args& a, ProblemKind kind) {
   opt.common.push_threshold = a.push_threshold;
   opt.common.max_relative_std = a.max_rel;
   opt.common.max_iterations = a.max_iter;
-  if (!a.window.empty()) io::for_flag("--window", [&] { fit::set_window(opt.common, a.window); });
+  if (!a.time_window.empty()) io::for_flag("--time-window", [&] { fit::set_window(opt.common, a.time_window); });
   if (!a.quiet) opt.common.progress = [](const std::string& s) { std::fprintf(stderr, "gait-fit: %s\n", s.c_str()); };
   if (kind == ProblemKind::Lpf) opt.lpf.target = io::for_flag("--target", [&] { return fit::lpf_target_from_string(a.target); });
   opt.lpf.fit_delay = a.delay;
@@ -151,28 +204,28 @@ int main(int argc, char** argv) {
   return io::run_tool("gait-fit", [&]() -> int {
     CLI::App app{
         "Example:\n"
-        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push push.json \\\n"
+        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
         "      --strategy feedback --force-noise 3 --imu-noise 0.05 -o log.csv\n"
-        "  gait-fit joint log.csv -o fit.json --residuals res.csv && scripts/plot-fit res.csv -o fit.png\n\n"
+        "  gait-fit joint log.csv -o fit.json --residuals res.csv\n"
+        "  scripts/plot-fit res.csv --fit fit.json -o fit.png\n\n"
         "gait-fit: identify the parameters of the estimator and the disturbance feedback of Morisawa et al.\n"
-        "2010 (corrected, ERRATA E1, E10, E11) from recorded pushes, with Ceres.\n"
-        "  lpf    cut-off g_LPF of (25) (and a pure delay with --delay) from the raw F_ext (24) rebuilt from\n"
-        "         the logged sensors and the logged filtered F_ext (or p_dis)\n"
-        "  poles  feedback poles from x_dis, xdot_dis, p_dis and the commanded ZMP (gains (6)-(9))\n"
-        "  joint  output error: estimator + feedback (+ LIPM) simulated from the logged sensors, fitted to\n"
-        "         the ZMP command (zmp_cmd), the measured ZMP (zmp) or the COG (com); logs share parameters\n"
+        "2010 (corrected, ERRATA E1, E10, E11) from recorded pushes, with Ceres. One problem per command\n"
+        "(gait-fit lpf|poles|joint --help: its options).\n"
         "Logs: gait-sim CSVs (robot and walk from the sidecar LOG.meta.json; its controller block is never\n"
         "read) or any CSV with --map (signal=column[:unit][*scale],... or a gaitkit.logmap/1 file).\n"
         "Exit codes: 0 ok, 2 bad input, 3 the fit did not converge (fit.json is still written).\n"};
+    io::cli::setup(app, "gait-fit");
+    app.require_subcommand(1);
     Args a;
-    declare(app, a);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : io::kExitInput;
-    }
-    const ProblemKind kind = fit::problem_from_string(a.problem);
-    check_scope(a, kind);
+    const Subcommands sub = declare(app, a);
+    if (auto rc = io::cli::parse(app, argc, argv)) return *rc;
+    std::size_t chosen = 0;
+    while (!sub[chosen]->parsed()) ++chosen;
+    const ProblemKind kind = kProblems[chosen];
+    check_scope(sub, sub[chosen], kind);
+    std::vector<io::NamedPath> inputs{{"--robot", a.robot_file}, {"--walk", a.walk_file}};
+    for (const std::string& log : a.logs) inputs.push_back({"LOG", log});
+    io::check_outputs({{"-o", a.out}, {"--residuals", a.residuals}}, inputs);
     const fit::FitOptions opt = options(a, kind);
     const std::vector<fit::Log> data = read_logs(a, opt.common.progress);
     const fit::FitResult res = fit::fit(kind, data, opt);

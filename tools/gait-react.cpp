@@ -4,9 +4,12 @@
 #include <sstream>
 
 #include "gaitkit/io/cli.h"
+#include "gaitkit/io/cli11.h"
 #include "gaitkit/io/output.h"
+#include "gaitkit/io/text.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/plan/plan_io.h"
+#include "gaitkit/plan/sampler.h"
 #include "gaitkit/react/placement.h"
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/react/replan.h"
@@ -47,41 +50,40 @@ int main(int argc, char** argv) {
         "  gait-react data/plans/straight.json --at 2.5 --change 3:x=0.55,y=0.1 --trajectory traj.csv\n"
         "  # a push: ZMP disturbance, selector, reactive step on the next 3 steps\n"
         "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n"};
+    io::cli::setup(app, "gait-react");
     std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
     std::string change, push_file, robot_file;
     double dt = 0.005, at = NAN;
     int window = 3;
     std::optional<double> max_dev;
     app.add_option("FILE", input, "footsteps document (gaitkit.footsteps/1), or - for stdin")->required();
-    app.add_option("-o,--output", output, "modified footsteps document, or - for stdout (default)");
+    app.add_option("-o,--output", output, "modified footsteps document, or - for stdout");
     app.add_option("--trajectory", trajectory, "also write the new trajectory (gait-plan's CSV)");
-    app.add_option("--dt", dt, "trajectory sampling period, s")->check(CLI::PositiveNumber);
+    app.add_option("--dt", dt, "trajectory sampling period, s (must divide the walk)")->check(io::cli::positive());
     app.add_option("--terminal", terminal, "foot: COG at rest over the last foot (paper); zmp: over the last ZMP point")
         ->check(CLI::IsMember({"foot", "zmp"}));
     app.add_option("--weights", weights, "diagonal of Q, one per free step (default: qp.weights or 1)");
     app.add_option("--axes", axes, "axes to re-plan: x, y or x,y");
-    app.add_option("--max-deviation", max_dev, "bound |x_f - x_ref| per free step and axis, m")->check(CLI::NonNegativeNumber);
-    app.add_option("--at", at, "time of the modification or push, s");
-    app.add_option("--change", change, "immediate modification K:x=..,y=..[,z=..][,yaw=..] (with --at)");
+    app.add_option("--max-deviation", max_dev, "bound |x_f - x_ref| per free step and axis, m (0: no movement; default: unbounded)")
+        ->check(io::cli::non_negative());
+    app.add_option("--at", at, "time of the modification or push, s")->check(io::cli::number())->default_str("");
+    app.add_option("--change", change, "immediate modification K:x=..,y=..[,z=..][,yaw=..] (with --at; yaw in rad)");
     app.add_option("--method", method, "with --change: analytic (reference [9]) or preview")
         ->check(CLI::IsMember({"analytic", "preview"}));
     app.add_option("--push", push_file, "estimated push document gaitkit.push/1 (with --at)");
-    app.add_option("--robot", robot_file, "robot document (mass, support polygon) for --push");
-    app.add_option("--window", window, "free steps of the reactive window (--push)")->check(CLI::PositiveNumber);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : io::kExitInput;
-    }
+    app.add_option("--robot", robot_file, "robot document (mass, support polygon, soles for the feasibility check)");
+    app.add_option("--window", window, "free steps of the reactive window (--push)")
+        ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
+    if (auto rc = io::cli::parse(app, argc, argv)) return *rc;
+    io::check_outputs({{"-o", output}, {"--trajectory", trajectory}}, {{"FILE", input}, {"--push", push_file}, {"--robot", robot_file}});
     if (!change.empty() && !push_file.empty()) throw InputError("--change and --push are exclusive");
     if ((!change.empty() || !push_file.empty()) && std::isnan(at)) throw InputError("--change and --push need --at");
-    if (!trajectory.empty() && trajectory == output) throw InputError("-o and --trajectory name the same file");
 
     react::PlacementOptions popt;
     popt.terminal = terminal == "foot" ? react::Terminal::Foot : react::Terminal::Zmp;
     if (!weights.empty()) popt.weights = parse_list(weights, "--weights");
     for (double w : popt.weights)
-      if (!(w > 0)) throw InputError("--weights: weights must be positive, got " + std::to_string(w));
+      if (!(w > 0)) throw InputError("--weights: weights must be positive, got " + io::format_number(w));
     popt.axes = {axes.find('x') != std::string::npos, axes.find('y') != std::string::npos};
     if (axes != "x" && axes != "y" && axes != "x,y" && axes != "y,x") throw InputError("--axes: expected x, y or x,y");
     popt.max_deviation = max_dev;
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
           io::for_flag("--at", [&] { return react::replan_from(changed, steps, current, at, x_at); });
       doc = plan::footsteps_to_json(changed, source.extra);
       if (traj) {
+        io::for_flag("--dt", [&] { plan::check_sampling_period(current, dt); });
         if (method == "analytic")
           plan::write_trajectory_csv(react::splice(current, at, replanned), dt, *traj);
         else
@@ -135,14 +138,21 @@ int main(int argc, char** argv) {
       });
       doc = plan::footsteps_to_json(r.walk, source.extra);
       doc["reaction"] = react::push_reaction_to_json(r, steps);
-      if (traj) plan::write_trajectory_csv(r.trajectory, dt, *traj);
+      if (traj) {
+        io::for_flag("--dt", [&] { plan::check_sampling_period(r.trajectory, dt); });
+        plan::write_trajectory_csv(r.trajectory, dt, *traj);
+      }
     } else {  // Sec. IV: the QP for the current state
       if (!std::isnan(at)) throw InputError("--at needs --change or --push");
       const react::Placement pl =
           io::for_flag<react::WeightsError>("--weights", [&] { return react::place_footsteps(steps, popt); });
       doc = plan::footsteps_to_json(pl.result, source.extra);
       doc["reaction"] = react::placement_to_json(pl, steps);
-      if (traj) plan::write_trajectory_csv(plan::plan_analytic(pl.result), dt, *traj);
+      if (traj) {
+        const plan::Plan moved = plan::plan_analytic(pl.result);
+        io::for_flag("--dt", [&] { plan::check_sampling_period(moved, dt); });
+        plan::write_trajectory_csv(moved, dt, *traj);
+      }
     }
     io::OutputFile out(output);
     out.write(doc.dump(2) + "\n");

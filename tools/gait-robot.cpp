@@ -4,6 +4,7 @@
 
 #include "gaitkit/io/cli.h"
 #include "gaitkit/io/json.h"
+#include "gaitkit/io/cli11.h"
 #include "gaitkit/io/output.h"
 #include "gaitkit/io/text.h"
 #include "gaitkit/robot/describe.h"
@@ -23,7 +24,9 @@ int main(int argc, char** argv) {
         "      --sole-file L_ANKLE_P_S.rsdf --ft rfsensor --ft lfsensor\n"
         "  gait-robot describe data/robots/hrp2class.urdf --posture data/robots/hrp2class-walk-posture.json \\\n"
         "      --foot r_foot --foot l_foot --mjcf hrp2class.xml -o robot.json\n"
-        "  gait-robot check robot.json\n"};
+        "  gait-robot check robot.json\n"
+        "The other tools take the document with --robot (a URDF itself is not a robot document).\n"};
+    gaitkit::io::cli::setup(app, "gait-robot");
     app.require_subcommand(1);
 
     std::string urdf, posture_file, output = "-", imu, mjcf;
@@ -35,8 +38,9 @@ int main(int argc, char** argv) {
         "sole rectangles and support bounds per foot, force/torque sensor and IMU frames.\n"
         "Soles: two of --sole / --sole-file / --foot; without any, the lowest box collision shapes.\n\n"
         "Example:\n"
-        "  gait-robot describe robot.urdf --posture walk.json --sole r_foot:0,0,-0.105:0.24x0.14 \\\n"
-        "      --sole l_foot:0,0,-0.105:0.24x0.14 --ft r_ft --ft l_ft -o robot.json");
+        "  gait-robot describe data/robots/hrp2class.urdf --posture data/robots/hrp2class-walk-posture.json \\\n"
+        "      --sole r_foot:0.01,0,-0.105:0.24x0.14 --sole l_foot:0.01,0,-0.105:0.24x0.14 \\\n"
+        "      --ft r_foot_ft_sensor --ft l_foot_ft_sensor -o robot.json");
     describe->add_option("URDF", urdf, "robot URDF file, or - for stdin")->required();
     describe->add_option("--posture", posture_file, "joint posture (gaitkit.posture/1); default: every joint at 0");
     describe->add_option("--sole", soles, "LINK:x,y,z[:roll,pitch,yaw]:LENGTHxWIDTH, sole frame in the link (repeat per foot)");
@@ -44,8 +48,10 @@ int main(int argc, char** argv) {
     describe->add_option("--foot", feet, "LINK whose box collision shape is the sole (its bottom face)");
     describe->add_option("--ft", ft, "force/torque sensor frame (link); default: sensor-named links fixed to a foot");
     describe->add_option("--imu", imu, "IMU frame (link); default: gsensor, imu, imu_link, ... when present");
-    describe->add_option("--gravity", gravity, "m/s^2 (default 9.81)")->check(CLI::PositiveNumber);
-    describe->add_option("--step-cycle", step_cycle, "nominal step cycle to record, s")->check(CLI::PositiveNumber);
+    describe->add_option("--gravity", gravity, "m/s^2")->check(gaitkit::io::cli::positive());
+    describe->add_option("--step-cycle", step_cycle, "nominal step cycle to record, s (default: none)")
+        ->check(gaitkit::io::cli::positive())
+        ->default_str("");
     describe->add_option("-o,--output", output, "robot document, or - for stdout (default)");
     describe->add_option("--mjcf", mjcf,
                          "also write the MuJoCo model (MJCF) of the robot at the posture: free joint 'root', sole boxes,\n"
@@ -57,11 +63,7 @@ int main(int argc, char** argv) {
                                          "Example:\n"
                                          "  gait-robot check data/robots/robot.json");
     check->add_option("FILE", check_file, "robot document, or - for stdin")->required();
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : gaitkit::io::kExitInput;
-    }
+    if (auto rc = gaitkit::io::cli::parse(app, argc, argv)) return *rc;
     using namespace gaitkit;
 
     if (check->parsed()) {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "gaitkit/io/cli.h"
+#include "gaitkit/io/cli11.h"
 #include "gaitkit/io/csv.h"
 #include "gaitkit/io/interrupt.h"
 #include "gaitkit/io/output.h"
@@ -47,27 +48,29 @@ struct Common {
   std::uint64_t seed = 1;
 
   void add(CLI::App* app, bool strategy_list) {
+    using io::cli::non_negative, io::cli::positive;
     app->add_option("WALK", walk, "rest walk (gaitkit.footsteps/1), or - for stdin")->required();
     app->add_option("--robot", robot, "robot document (gaitkit.robot/1)")->required();
-    app->add_option("--dt", dt, "control period, s (must divide the phases)")->check(CLI::PositiveNumber);
+    app->add_option("--dt", dt, "control period, s (must divide the phases)")->check(positive());
     app->add_option("--poles", poles, "feedback poles a,b,c (default -0.5,-omega,-20)");
     app->add_flag("--limit-poles", limit, "use the limit {0, -omega, -inf} of (10)");
-    app->add_option("--lpf-cutoff", lpf, "estimator low-pass cut-off, rad/s")->check(CLI::PositiveNumber);
+    app->add_option("--lpf-cutoff", lpf, "estimator low-pass cut-off, rad/s")->check(positive());
     app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none"
-                                                          : "combined (default), feedback, step or none");
-    app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(CLI::NonNegativeNumber);
-    app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: unbounded)")
-        ->check(CLI::NonNegativeNumber);
-    app->add_option("--window", window, "free steps of the reactive window")->check(CLI::PositiveNumber);
-    app->add_option("--fall-distance", fall, "COG deviation declared a fall, m")->check(CLI::PositiveNumber);
-    app->add_option("--settle", settle, "simulated time after the plan, s")->check(CLI::NonNegativeNumber);
-    app->add_option("--force-noise", force_std, "F/T force noise std, N")->check(CLI::NonNegativeNumber);
-    app->add_option("--torque-noise", torque_std, "F/T torque noise std, N m")->check(CLI::NonNegativeNumber);
-    app->add_option("--imu-noise", imu_std, "IMU noise std, m/s^2")->check(CLI::NonNegativeNumber);
-    app->add_option("--imu-bias", imu_bias, "IMU bias, m/s^2");
-    app->add_option("--force-delay", force_delay, "F/T delay, s")->check(CLI::NonNegativeNumber);
-    app->add_option("--imu-delay", imu_delay, "IMU delay, s")->check(CLI::NonNegativeNumber);
-    app->add_option("--seed", seed, "noise seed");
+                                                          : "combined, feedback, step or none");
+    app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(non_negative());
+    app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: the steps cannot move)")
+        ->check(non_negative());
+    app->add_option("--window", window, "free steps of the reactive window")
+        ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
+    app->add_option("--fall-distance", fall, "COG deviation declared a fall, m")->check(positive());
+    app->add_option("--settle", settle, "simulated time after the plan, s")->check(non_negative());
+    app->add_option("--force-noise", force_std, "F/T force noise std, N")->check(non_negative());
+    app->add_option("--torque-noise", torque_std, "F/T torque noise std, N m")->check(non_negative());
+    app->add_option("--imu-noise", imu_std, "IMU noise std, m/s^2")->check(non_negative());
+    app->add_option("--imu-bias", imu_bias, "IMU bias, m/s^2")->check(io::cli::number());
+    app->add_option("--force-delay", force_delay, "F/T delay, s")->check(non_negative());
+    app->add_option("--imu-delay", imu_delay, "IMU delay, s")->check(non_negative());
+    app->add_option("--seed", seed, "noise seed")->check(io::cli::integer_at_least(0));
   }
   sim::SimConfig config() const {
     sim::SimConfig c;
@@ -76,7 +79,7 @@ struct Common {
     c.limit_poles = limit;
     c.lpf_cutoff = lpf;
     c.lock = lock;
-    c.max_deviation = max_dev > 0 ? std::optional<double>(max_dev) : std::nullopt;
+    c.max_deviation = max_dev;  // 0: no step may move
     c.window = window;
     c.fall_distance = fall;
     c.settle = settle;
@@ -104,6 +107,9 @@ struct RunCommand {
   }
 
   int operator()() {
+    if (summary_out.empty()) summary_out = io::is_stdout_path(log_out) ? "" : "-";
+    io::check_outputs({{"-o", log_out}, {"--summary", summary_out}},
+                      {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}});
     const plan::FootstepsDocument doc = plan::load_footsteps_document(c.walk);
     const plan::Footsteps& walk = doc.walk;
     const robot::Robot robot = robot::load_robot(c.robot);
@@ -113,7 +119,6 @@ struct RunCommand {
     std::optional<sim::SimPush> push;
     if (!push_file.empty())
       push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
-    if (summary_out.empty()) summary_out = log_out == "-" ? "" : "-";
     std::unique_ptr<io::OutputFile> log;
     std::unique_ptr<io::CsvWriter> csv;
     if (!log_out.empty()) {
@@ -310,26 +315,41 @@ int main(int argc, char** argv) {
         "Examples:\n"
         "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
         "      -o log.csv --summary summary.json\n"
-        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
-        "      --onset 0:0.8:50 --direction 0,90,180,270 --strategy combined,feedback,step -o map.csv\n"
-        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:50 \\\n"
-        "      --onset 0:0.8:50 --shard 0/2 -o part-0.csv    # and --shard 1/2 -o part-1.csv elsewhere\n"
-        "  gait-sim merge part-0.csv part-1.csv -o map.csv\n"};
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv    # and --shard 1/2 -o part-1.csv elsewhere\n"
+        "  gait-sim merge part-0.csv part-1.csv -o map.csv\n"
+        "Each command has its own --help.\n"};
+    io::cli::setup(app, "gait-sim");
     app.require_subcommand(1);
     RunCommand run;
     SweepCommand sweep;
     MergeCommand merge;
     CLI::App* run_app = app.add_subcommand("run", "simulate one walk with an optional push");
+    run_app->footer(
+        "Example:\n"
+        "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
+        "      --strategy combined -o log.csv --summary summary.json\n"
+        "The log's sidecar log.csv.meta.json is written beside it; the summary goes to stdout without --summary.");
     run.add(run_app);
     CLI::App* sweep_app = app.add_subcommand("sweep", "recovery map over a grid of pushes (or one shard of it)");
+    sweep_app->footer(
+        "Example:\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
+        "  scripts/plot-map map.csv map.png");
     sweep.add(sweep_app);
     CLI::App* merge_app = app.add_subcommand("merge", "the map of a sharded sweep from its parts");
+    merge_app->footer(
+        "Example:\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --shard 1/2 -q -o part-1.csv\n"
+        "  gait-sim merge part-0.csv part-1.csv -o map.csv");
     merge.add(merge_app);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : io::kExitInput;
-    }
+    if (auto rc = io::cli::parse(app, argc, argv)) return *rc;
     return *run_app ? run() : *sweep_app ? sweep() : merge();
   });
 }

@@ -13,7 +13,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitInput = 2;
 inline constexpr int kExitNumerical = 3;
 
-/// Runs body(); maps the exceptions to exit codes and messages as listed in error.h.
+/// Runs body(); maps the exceptions to exit codes and messages as listed in error.h, every
+/// message prefixed with the tool's name ("gait-plan: plan.json: /steps/3/yaw: expected
+/// number"); warnings (warning.h) are printed as "gait-plan: warning: ...".
 int run_tool(const char* tool_name, const std::function<int()>& body);
 
 /// Runs f() on a value that came from the command-line flag `flag`; an InputError it

@@ -40,6 +40,15 @@ CsvWriter& CsvWriter::integer(long long v) {
   return *this;
 }
 
+CsvWriter& CsvWriter::time(const TimeGrid& grid, double t) {
+  const std::optional<std::int64_t> k = grid.index(t);
+  if (!k) return num(t);
+  sep();
+  char tmp[48];
+  buf_.append(tmp, grid.write(*k, tmp));
+  return *this;
+}
+
 CsvWriter& CsvWriter::text(std::string_view s) {
   sep();
   buf_.append(s);

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "gaitkit/io/output.h"
+#include "gaitkit/io/time_grid.h"
 
 namespace gaitkit::io {
 
@@ -19,6 +20,8 @@ class CsvWriter {
 
   CsvWriter& num(double v);     ///< round-trip shortest form; NaN/inf written as "nan"/"inf"
   CsvWriter& text(std::string_view s);
+  /// A time: k dt at dt's precision when t is on the grid (time_grid.h), else num(t).
+  CsvWriter& time(const TimeGrid& grid, double t);
   CsvWriter& integer(long long v);
   void end_row();
   void flush();  ///< also called by end_row when the buffer is large

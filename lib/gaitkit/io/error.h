@@ -2,7 +2,7 @@
 // The exceptions of gaitkit and what a tool makes of them: the one place that lists them.
 //
 //   exception            meaning                                         exit  stderr
-//   InputError           bad input or usage: a document, a log, a value   2    the message as it is
+//   InputError           bad input or usage: a document, a log, a value   2    "<tool>: <msg>"
 //                        a caller passed (a precondition of the
 //                        library that the input broke)
 //   NumericalError       a well-formed problem failed numerically:        3    "<tool>: numerical failure: <msg>"

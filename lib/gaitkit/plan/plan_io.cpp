@@ -90,11 +90,12 @@ Plan plan_from_document(const io::Document& doc) {
   return Plan(std::move(out), g, start);
 }
 
-void write_trajectory_csv(const SampleSource& next, io::OutputFile& out) {
+void write_trajectory_csv(const SampleSource& next, double dt, io::OutputFile& out) {
+  const io::TimeGrid grid(dt);
   io::CsvWriter csv(out, kTrajectoryHeader);
   PlanState s;
   while (next(s)) {
-    csv.num(s.t).text(to_string(s.phase));
+    csv.time(grid, s.t).text(to_string(s.phase));
     csv.num(s.axis[0].x).num(s.axis[1].x).num(s.com_z);
     csv.num(s.axis[0].v).num(s.axis[1].v);
     csv.num(s.axis[0].a).num(s.axis[1].a);
@@ -106,7 +107,7 @@ void write_trajectory_csv(const SampleSource& next, io::OutputFile& out) {
 
 void write_trajectory_csv(const Plan& plan, double dt, io::OutputFile& out) {
   Sampler sampler(plan, dt);
-  write_trajectory_csv([&](PlanState& s) { return sampler.next(s); }, out);
+  write_trajectory_csv([&](PlanState& s) { return sampler.next(s); }, dt, out);
 }
 
 }  // namespace gaitkit::plan

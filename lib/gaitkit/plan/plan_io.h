@@ -26,10 +26,12 @@ Plan plan_from_document(const io::Document& doc);
 /// A source of trajectory samples, called until it returns false.
 using SampleSource = std::function<bool(PlanState&)>;
 
-/// Streams samples to `out` as CSV rows (header kTrajectoryHeader).
-void write_trajectory_csv(const SampleSource& next, io::OutputFile& out);
+/// Streams samples to `out` as CSV rows (header kTrajectoryHeader); times on the grid
+/// k dt are written at dt's precision (io::TimeGrid).
+void write_trajectory_csv(const SampleSource& next, double dt, io::OutputFile& out);
 
-/// The analytic trajectory of `plan` at period dt (Sampler), streamed to `out`.
+/// The analytic trajectory of `plan` at period dt (Sampler), streamed to `out`. The caller
+/// checks dt first (check_sampling_period): the Sampler ends off the grid otherwise.
 void write_trajectory_csv(const Plan& plan, double dt, io::OutputFile& out);
 
 }  // namespace gaitkit::plan

@@ -333,7 +333,7 @@ void write_preview_trajectory_csv(const Footsteps& f, const Plan& analytic, doub
         ++k;
         return true;
       },
-      out);
+      dt, out);
 }
 
 }  // namespace gaitkit::plan

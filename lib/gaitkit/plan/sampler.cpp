@@ -3,11 +3,23 @@
 #include <cmath>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/text.h"
 
 namespace gaitkit::plan {
 
 namespace {
 constexpr double kGridTol = 1e-9;  // relative tolerance deciding that T is on the grid
+}
+
+void check_sampling_period(const Plan& plan, double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("the sampling period must be a positive number");
+  const double span = plan.t_end() - plan.t_begin();
+  const std::string dts = io::format_number(dt) + " s", spans = io::format_number(span) + " s";
+  if (dt > span * (1 + kGridTol)) throw InputError("the sampling period " + dts + " is longer than the walk (" + spans + ")");
+  const double ratio = span / dt;
+  if (std::abs(ratio - std::round(ratio)) > kGridTol * std::max(1.0, ratio))
+    throw InputError("the sampling period " + dts + " does not divide the duration of the walk, " + spans +
+                     " (the last interval would be shorter)");
 }
 
 Sampler::Sampler(const Plan& plan, double dt, std::size_t first) : plan_(plan), dt_(dt), t0_(plan.t_begin()) {

@@ -13,6 +13,11 @@
 
 namespace gaitkit::plan {
 
+/// InputError unless dt samples the plan on a whole grid: dt > 0, not longer than the
+/// plan, and dividing its duration (else the last interval would be shorter than dt, as
+/// the Sampler's final off-grid sample is). The tools check this before sampling.
+void check_sampling_period(const Plan& plan, double dt);
+
 class Sampler {
  public:
   static constexpr int kResync = 512;

@@ -45,7 +45,7 @@ void write_preview_modification_csv(const plan::Footsteps& walk, const plan::Foo
         ++k;
         return true;
       },
-      out);
+      dt, out);
 }
 
 }  // namespace gaitkit::react

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "gaitkit/io/text.h"
 #include "gaitkit/robot/text.h"
 
 namespace gaitkit::robot {
@@ -236,6 +237,13 @@ Robot robot_from_document(const io::Document& doc) {
   return r;
 }
 
-Robot load_robot(const std::string& path) { return robot_from_document(io::load_document(path, "robot")); }
+Robot load_robot(const std::string& path) {
+  const std::string text = io::read_text(path);
+  const std::string_view head = io::trim(text);
+  if (head.rfind("<", 0) == 0)  // XML: a URDF (or another model file) where the document belongs
+    throw InputError(io::source_name(path) + ": an XML file (a URDF?), not a gaitkit.robot/1 document: make one with "
+                     "`gait-robot describe " + (path == "-" ? std::string("ROBOT.urdf") : path) + " -o robot.json`");
+  return robot_from_document(io::parse_document(text, io::source_name(path), "robot"));
+}
 
 }  // namespace gaitkit::robot

@@ -7,6 +7,7 @@
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
 #include "gaitkit/io/text.h"
+#include "gaitkit/io/time_grid.h"
 #include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/lipm_plant.h"
 #include "gaitkit/sim/reach.h"
@@ -49,6 +50,7 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
   if (!(robot.mass > 0)) throw InputError("robot: mass must be positive");
   const plan::Plan plan = plan::plan_analytic(walk0_);
   check_control_period(plan, cfg.dt);
+  grid_.emplace(cfg.dt);
   const double w_nominal = plan.segments().front().spec.omega;
   poles_ = cfg.poles ? *cfg.poles : control::Poles{-0.5, -w_nominal, -20.0};
   // limit poles {0, -w, -inf} (10): applied as the ZMP law itself, p_dis = x0 + v0/w
@@ -111,10 +113,15 @@ bool ClosedLoop::tick(Plant& plant, std::size_t k, const std::optional<SimPush>&
   react(plant, t);
   feedback();
   actuate(plant, t, F);
-  log(plant, t, F, sink);
+  const double t_reported = grid_->at(std::int64_t(k));  // k dt at dt's precision
+  log(plant, t, sink ? t_reported : t, F, sink);
   res_.ticks = k + 1;
   next_tick_ = k + 1;
-  return judge(plant, t, k + 1 == n_ticks_) || k + 1 == n_ticks_;
+  if (judge(plant, t, k + 1 == n_ticks_)) {
+    res_.fall_time = t_reported;
+    return true;
+  }
+  return k + 1 == n_ticks_;
 }
 
 void ClosedLoop::run_undisturbed_to(Plant& plant, std::size_t tick_end) {
@@ -136,7 +143,7 @@ SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, c
     if (early && k >= next_check && double(k) * cfg_.dt >= push_over) {
       next_check = k + kCheckTicks;
       if ((decided_recovered = decided(plant, k, options))) {
-        res_.decided_at = double(k) * cfg_.dt;
+        res_.decided_at = grid_->at(std::int64_t(k));
         break;
       }
     }
@@ -290,11 +297,12 @@ void ClosedLoop::actuate(Plant& plant, double t, const Eigen::Vector3d& push) {
 }
 
 // --- log: the tick record and the peaks
-void ClosedLoop::log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink) {
+void ClosedLoop::log(const Plant& plant, double t, double t_reported, const Eigen::Vector3d& push,
+                     const TickSink& sink) {
   (void)plant;
   const plan::PlanState& id = now_.ideal;
   const plan::Segment& seg = plan_.segments()[id.segment];
-  tk_.t = t;
+  tk_.t = t_reported;
   tk_.phase = seg.spec.phase;
   tk_.step = seg.spec.step;
   tk_.push = push;

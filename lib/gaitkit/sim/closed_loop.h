@@ -35,6 +35,7 @@
 
 #include "gaitkit/control/estimator.h"
 #include "gaitkit/control/feedback.h"
+#include "gaitkit/io/time_grid.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/push_reaction.h"
@@ -154,7 +155,8 @@ class ClosedLoop {
   void react(Plant& plant, double t);
   void feedback();
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
-  void log(const Plant& plant, double t, const Eigen::Vector3d& push, const TickSink& sink);
+  /// t_reported: t as the log shows it (k dt at dt's precision, io::TimeGrid)
+  void log(const Plant& plant, double t, double t_reported, const Eigen::Vector3d& push, const TickSink& sink);
   bool judge(const Plant& plant, double t, bool last_tick);
   bool tick(Plant& plant, std::size_t k, const std::optional<SimPush>& push, const TickSink& sink);
   bool decided(const Plant& plant, std::size_t next_tick, const RunOptions& options);
@@ -174,6 +176,7 @@ class ClosedLoop {
 
   // state of the run
   std::size_t next_tick_ = 0;
+  std::optional<io::TimeGrid> grid_;  ///< reported times (k dt at dt's precision)
   plan::Footsteps walk_;
   plan::Plan plan_;
   std::vector<double> land_;

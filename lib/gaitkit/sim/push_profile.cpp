@@ -105,8 +105,13 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
     if (!root.has("profile_csv")) root.fail("profile \"csv\" needs \"profile_csv\"");
     std::filesystem::path csv = root["profile_csv"].string();
     if (csv.is_relative() && path != "-") csv = std::filesystem::path(path).parent_path() / csv;
-    std::ifstream in(csv);
-    if (!in) root["profile_csv"].fail("cannot open " + csv.string());
+    std::istringstream in([&] {
+      try {
+        return io::read_text(csv.string());
+      } catch (const InputError& e) {
+        root["profile_csv"].fail(e.what());
+      }
+    }());
     std::string line;
     std::getline(in, line);  // header
     int row = 1;
