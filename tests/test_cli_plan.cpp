@@ -131,18 +131,84 @@ TEST(GaitPlanCli, PreviewOfANonRestPlanNamesTheFlag) {
 // The plan document embeds the footsteps with the blocks gaitkit does not interpret.
 TEST(GaitPlanCli, PlanDocumentKeepsUnknownBlocks) {
   io::Json j = test::walk_json(4, "rest");
-  j["qp"] = io::Json::parse(R"({"weights": [1, 2], "note": "x"})");
-  j["user"] = {{"id", 7}};
-  j["steps"][1]["label"] = "first";
+  j["qp"] = io::Json::parse(R"({"weights": [1, 2], "x-note": "x"})");
+  j["x-user"] = {{"id", 7}};
+  j["steps"][1]["x-label"] = "first";
   test::TempDir tmp;
   test::write_file(tmp / "w.json", j.dump());
   const auto r = test::run(gait_plan() + " " + (tmp / "w.json").string() + " -o " + (tmp / "t.csv").string() + " --json " +
                            (tmp / "p.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const io::Json f = io::Json::parse(test::read_file(tmp / "p.json"))["footsteps"];
-  EXPECT_EQ(f["qp"].dump(), R"({"note":"x","weights":[1,2]})");
-  EXPECT_EQ(f["user"], j["user"]);
-  EXPECT_EQ(f["steps"][1]["label"], "first");
+  EXPECT_EQ(f["qp"].dump(), R"({"weights":[1,2],"x-note":"x"})");
+  EXPECT_EQ(f["x-user"], j["x-user"]);
+  EXPECT_EQ(f["steps"][1]["x-label"], "first");
+}
+
+// Every object of a document is strict: a typo is an error that names the nearest key
+// (it would otherwise be ignored: "gravty": 1.62 ran with 9.81).
+TEST(GaitPlanCli, UnknownKeysAreErrorsWithTheNearestKnownOne) {
+  const io::Json good = test::walk_json(5, "rest");
+  const auto bad = [&](const std::string& pointer, const io::Json& value) { return with(good, pointer, value); };
+  const std::vector<BadCase> cases = {
+      {"top-level typo", bad("/gravty", 1.62), "plan.json: /gravty: unknown field; did you mean \"gravity\"?\n"},
+      {"block typo", bad("/zmp_ofset", io::Json::object()), "plan.json: /zmp_ofset: unknown field; did you mean \"zmp_offset\"?\n"},
+      {"timing typo", bad("/timing/singel_support", 0.7),
+       "plan.json: /timing/singel_support: unknown field; did you mean \"single_support\"?\n"},
+      {"step typo", bad("/steps/2/sid", "left"), "plan.json: /steps/2/sid: unknown field; did you mean \"side\"?\n"},
+      {"qp typo", bad("/qp", io::Json{{"weigths", {1, 2}}}), "plan.json: /qp/weigths: unknown field; did you mean \"weights\"?\n"},
+      {"nothing close", bad("/banana", 1),
+       "plan.json: /banana: unknown field; expected one of \"com_height\", \"com_z\", \"feasibility\", \"gravity\", "
+       "\"qp\", \"reaction\", \"schema\", \"start\", \"steps\", \"timing\", \"zmp_offset\" (or a block of your own "
+       "named \"x-...\")\n"},
+  };
+  for (const auto& c : cases) {
+    test::TempDir tmp;
+    test::write_file(tmp / "plan.json", c.text);
+    const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " plan.json -o out.csv");
+    EXPECT_EQ(r.exit_code, 2) << c.name;
+    EXPECT_EQ(r.err, "gait-plan: " + c.expected_message) << c.name;
+    EXPECT_FALSE(fs::exists(tmp / "out.csv")) << c.name;
+  }
+  // the other documents too
+  test::TempDir tmp;
+  test::write_file(tmp / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3},"duration":0.1,"magnitud":50})");
+  test::write_file(tmp / "robot.json", R"({"schema":"gaitkit.robot/1","mass":58,"com_height":0.8,"sole":{"length":0.24,"width":0.14},"ft_heigth":0.03})");
+  const std::string walk = (test::source_dir() / "data/plans/straight.json").string();
+  const auto p = test::run("cd " + tmp.path().string() + " && " + test::tool("gait-sim").string() + " run " + walk +
+                           " --robot robot.json --push push.json -o log.csv");
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.err, "gait-sim: robot.json: /ft_heigth: unknown field; did you mean \"ft_height\"?\n");
+  const auto q = test::run("cd " + tmp.path().string() + " && " + test::tool("gait-sim").string() + " run " + walk + " --robot " +
+                           (test::source_dir() / "data/robots/robot.json").string() + " --push push.json -o log.csv");
+  EXPECT_EQ(q.exit_code, 2);
+  EXPECT_EQ(q.err, "gait-sim: push.json: /magnitud: unknown field; did you mean \"magnitude\"?\n");
+}
+
+// Likely unit mistakes are warned about (the run goes on).
+TEST(GaitPlanCli, LikelyUnitMistakesAreWarnedAbout) {
+  io::Json j = test::walk_json(5, "rest");
+  j["steps"][3]["yaw"] = 90;
+  j["com_height"] = 80;
+  test::TempDir tmp;
+  test::write_file(tmp / "plan.json", j.dump());
+  const auto r = test::run("cd " + tmp.path().string() + " && " + gait_plan() + " plan.json -o out.csv");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("gait-plan: warning: plan.json: /com_height: 80 m is outside 0.2-3 m for a COG height: another unit "
+                       "(cm? mm?)? (heights are in m)\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("gait-plan: warning: plan.json: /steps/3/yaw: 90 rad is more than a full turn (2 pi rad): degrees? "
+                       "(angles are in rad)\n"),
+            std::string::npos)
+      << r.err;
+  const auto c = test::run(test::tool("gait-react").string() + " " + (test::source_dir() / "data/plans/straight.json").string() +
+                           " --at 1.1 --change 4:yaw=90 -o " + (tmp / "w.json").string());
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.err.find("gait-react: warning: step change '4:yaw=90': yaw: 90 rad is more than a full turn (2 pi rad): "
+                       "degrees? (angles are in rad)\n"),
+            std::string::npos)
+      << c.err;
 }
 
 TEST(GaitPlanCli, UsageErrorsExit2) {

@@ -59,9 +59,9 @@ TEST(GaitReactCli, QpModeWritesMovedStepsReactionAndTrajectory) {
 TEST(GaitReactCli, UnknownBlocksAndQpWeightsRoundTrip) {
   io::Json j = qp_doc({1, 2, 3, 4});
   j["qp"]["weights"] = io::Json::parse("[1, 2, 3.5, 4]");
-  j["qp"]["note"] = "tuned";
-  j["user"] = {{"id", 7}};
-  j["steps"][2]["label"] = "left #1";
+  j["qp"]["x-note"] = "tuned";
+  j["x-user"] = {{"id", 7}};
+  j["steps"][2]["x-label"] = "left #1";
   const auto o = [&](const std::string& args) {
     test::TempDir tmp;
     test::write_file(tmp / "w.json", j.dump());
@@ -70,9 +70,9 @@ TEST(GaitReactCli, UnknownBlocksAndQpWeightsRoundTrip) {
     return io::Json::parse(test::read_file(tmp / "o.json"));
   };
   const io::Json qp = o(""), cli = o("--weights 1,2,3.5,4"), other = o("--weights 1,1,1,1");
-  EXPECT_EQ(qp["qp"].dump(), R"({"note":"tuned","weights":[1,2,3.5,4]})");
-  EXPECT_EQ(qp["user"], j["user"]);
-  EXPECT_EQ(qp["steps"][2]["label"], "left #1");
+  EXPECT_EQ(qp["qp"].dump(), R"({"weights":[1,2,3.5,4],"x-note":"tuned"})");
+  EXPECT_EQ(qp["x-user"], j["x-user"]);
+  EXPECT_EQ(qp["steps"][2]["x-label"], "left #1");
   EXPECT_EQ(qp["steps"], cli["steps"]);  // the document's weights are those of --weights
   EXPECT_NE(qp["steps"], other["steps"]);
   // written without the source's blocks (gait-sim's log sidecar): the weights still
@@ -81,7 +81,7 @@ TEST(GaitReactCli, UnknownBlocksAndQpWeightsRoundTrip) {
   EXPECT_EQ(*f.qp_weights, (std::vector<double>{1, 2, 3.5, 4}));
   const io::Json bare = plan::footsteps_to_json(f);
   EXPECT_EQ(bare["qp"], (io::Json{{"weights", {1.0, 2.0, 3.5, 4.0}}}));
-  EXPECT_FALSE(bare.contains("user"));
+  EXPECT_FALSE(bare.contains("x-user"));
 }
 
 TEST(GaitReactCli, ImmediateModificationBothMethods) {

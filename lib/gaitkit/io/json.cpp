@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
+#include <algorithm>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -153,6 +154,43 @@ std::string describe_type(const Json& t) {
   return out;
 }
 
+// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// "unknown field" for `key` of an object described by schema node `object`: the nearest
+// known key when it is close (a typo), else the known keys.
+std::string unknown_field(const std::string& key, const Json* object) {
+  std::vector<std::string> known;
+  if (object && object->contains("properties"))
+    for (auto it = (*object)["properties"].begin(); it != (*object)["properties"].end(); ++it) known.push_back(it.key());
+  const bool own = object && object->contains("patternProperties") && (*object)["patternProperties"].contains("^x-");
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& k : known) {
+    const std::size_t dist = edit_distance(key, k);
+    if (dist < best_d) best = k, best_d = dist;
+  }
+  if (!best.empty() && best_d <= std::max<std::size_t>(2, std::min(key.size(), best.size()) / 3))
+    return "unknown field; did you mean \"" + best + "\"?";
+  std::string m = "unknown field";
+  if (!known.empty()) {
+    m += "; expected one of ";
+    for (std::size_t i = 0; i < known.size(); ++i) m += (i ? ", \"" : "\"") + known[i] + "\"";
+  }
+  if (own) m += " (or a block of your own named \"x-...\")";
+  return m;
+}
+
 // Turns valijson's description into a short "expected ..." message using the schema.
 std::string friendly(const std::string& desc, const Json* node, const Json& instance) {
   auto starts = [&](const char* s) { return desc.rfind(s, 0) == 0; };
@@ -227,9 +265,18 @@ Document parse_document(std::string_view text, const std::string& source, std::s
   }
   Json::json_pointer where;
   for (const auto& t : best_tokens) where /= t;
-  // An unknown field is reported at the field itself when valijson names it.
+  // An unknown field is reported at the field itself, with the nearest known one.
+  const std::string& desc = best->description;
+  if (desc.rfind("Object contains a property that could not be validated", 0) == 0 && desc.size() > 2 &&
+      desc.find('\'') != std::string::npos) {
+    const std::size_t b = desc.rfind('\''), a = desc.rfind('\'', b - 1);
+    if (a != std::string::npos && a < b) {
+      const std::string key = desc.substr(a + 1, b - a - 1);
+      fail(source, where / key, unknown_field(key, schema_at(cs.json, best_tokens)));
+    }
+  }
   const Json& instance = doc.root.contains(where) ? doc.root[where] : doc.root;
-  fail(source, where, friendly(best->description, schema_at(cs.json, best_tokens), instance));
+  fail(source, where, friendly(desc, schema_at(cs.json, best_tokens), instance));
 }
 
 Document load_document(const std::string& path, std::string_view schema) {

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "gaitkit/io/plausible.h"
+
 namespace gaitkit::plan {
 
 const char* to_string(Side s) {
@@ -46,7 +48,10 @@ std::optional<double> positive_opt(const io::Node& parent, const char* key) {
 // The source document without the fields Footsteps holds (FootstepsDocument::extra).
 io::Json uninterpreted(const io::Json& root) {
   io::Json extra = root;
-  for (const char* key : {"schema", "gravity", "com_height", "com_z", "timing", "zmp_offset", "start"}) extra.erase(key);
+  // (a "feasibility" block describes the document it is in: whoever writes the walk again
+  // checks it again)
+  for (const char* key : {"schema", "gravity", "com_height", "com_z", "timing", "zmp_offset", "start", "feasibility"})
+    extra.erase(key);
   for (io::Json& step : extra["steps"])
     for (const char* key : {"side", "position", "yaw", "single_support", "double_support", "bounds"}) step.erase(key);
   return extra;
@@ -77,9 +82,12 @@ Footsteps footsteps_from_document(const io::Document& doc) {
   if (root.has("com_height")) {
     f.com_height = root["com_height"].number();
     if (!(*f.com_height > 0)) root["com_height"].fail("expected a positive height");
+    io::check_plausible_com_height(doc.source + ": /com_height", *f.com_height);
   } else {
     const io::Node z = root["com_z"];
     for (std::size_t i = 0; i < z.size(); ++i) f.com_z.push_back(z[i].number());
+    if (root["steps"].is_array() && root["steps"].size() > 0 && root["steps"][0].has("position"))  // above the first foot
+      io::check_plausible_com_height(doc.source + ": /com_z/0", f.com_z[0] - root["steps"][0]["position"][2].number());
   }
 
   const io::Node timing = root["timing"];
@@ -113,6 +121,7 @@ Footsteps footsteps_from_document(const io::Document& doc) {
     if (s.has("side")) st.side = s["side"].string() == "left" ? Side::Left : Side::Right;
     st.position = vec3(s["position"]);
     st.yaw = s.number_or("yaw", 0.0);
+    io::check_plausible_angle(doc.source + ": " + io::pointer_string(s.path() / "yaw"), st.yaw);
     st.single_support = positive_opt(s, "single_support");
     st.double_support = positive_opt(s, "double_support");
     if (s.has("bounds")) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/plausible.h"
 #include "gaitkit/plan/layout.h"
 
 namespace gaitkit::react {
@@ -114,8 +115,10 @@ StepChange parse_step_change(const std::string& text) {
     if (key == "x") c.x = v;
     else if (key == "y") c.y = v;
     else if (key == "z") c.z = v;
-    else if (key == "yaw") c.yaw = v;
-    else throw bad("unknown key '" + key + "'");
+    else if (key == "yaw") {
+      c.yaw = v;
+      io::check_plausible_angle("step change '" + text + "': yaw", v);
+    } else throw bad("unknown key '" + key + "'");
     if (comma == std::string::npos) break;
     pos = comma + 1;
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "gaitkit/io/plausible.h"
 #include "gaitkit/io/text.h"
 #include "gaitkit/robot/text.h"
 
@@ -143,6 +144,7 @@ Robot robot_from_document(const io::Document& doc) {
   r.com_height = root["com_height"].number();
   if (!(r.mass > 0)) root["mass"].fail("expected a positive mass");
   if (!(r.com_height > 0)) root["com_height"].fail("expected a positive height");
+  io::check_plausible_com_height(doc.source + ": /com_height", r.com_height);
   r.com = Eigen::Vector3d(0, 0, r.com_height);
   if (root.has("com")) {
     r.com = vec3(root["com"]);
