@@ -94,3 +94,25 @@ TEST(GaitSimCli, FlagErrorsNameTheFlag) {
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
 }
+
+// --max-deviation 0 means what it says, as in gait-react: no step may move (it used to mean
+// "unbounded", and a step moved 1.02 m).
+TEST(GaitSimCli, MaxDeviationZeroMeansNoMovement) {
+  test::TempDir tmp;
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  test::write_file(tmp / "push.json",
+                   R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,"profile":"rectangle","magnitude":150,"direction_deg":0,"height":0.8})");
+  const auto run = [&](const std::string& extra) {
+    const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + (tmp / "push.json").string() +
+                             " --strategy step " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return io::Json::parse(r.out);
+  };
+  const io::Json moved = run(""), fixed = run("--max-deviation 0");
+  EXPECT_FALSE(moved["modified_steps"].empty());
+  EXPECT_TRUE(fixed["modified_steps"].empty()) << fixed["modified_steps"].dump();
+  EXPECT_EQ(fixed["parameters"]["max_deviation_m"], 0.0);
+  for (const auto& m : moved["modified_steps"])
+    for (const auto& d : m["delta"]) EXPECT_LE(std::abs(d.get<double>()), 0.25 + 1e-9);
+}

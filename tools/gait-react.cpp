@@ -14,6 +14,7 @@
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/react/replan.h"
 #include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/feasibility.h"
 
 namespace {
 
@@ -44,12 +45,16 @@ int main(int argc, char** argv) {
     CLI::App app{
         "gait-react: modified footsteps and trajectory after a disturbance.\n\n"
         "Examples:\n"
-        "  # foot placement by the QP (21) for the current state of a single/double start\n"
-        "  gait-react data/plans/single-start.json --weights 1,1,2,4 -o moved.json --trajectory traj.csv\n"
-        "  # immediate modification of step 3 at t = 2.5 s (Fig. 2)\n"
-        "  gait-react data/plans/straight.json --at 2.5 --change 3:x=0.55,y=0.1 --trajectory traj.csv\n"
+        "  # foot placement by the QP (21) for the current state of a single/double start, x re-planned (with y\n"
+        "  # too, the COG at rest over the last foot pulls the last two feet together: their soles overlap)\n"
+        "  gait-react data/plans/single-start.json --weights 1,1,2,4 --axes x -o moved.json --trajectory traj.csv\n"
+        "  # immediate modification of step 4 at t = 2.5 s (Fig. 2)\n"
+        "  gait-react data/plans/straight.json --at 2.5 --change 4:x=0.7,y=0.12 --trajectory traj.csv -o changed.json\n"
         "  # a push: ZMP disturbance, selector, reactive step on the next 3 steps\n"
-        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n"};
+        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n\n"
+        "Feasibility: the new walk's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m\n"
+        "sole), its steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
+        "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"};
     io::cli::setup(app, "gait-react");
     std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
     std::string change, push_file, robot_file;
@@ -74,6 +79,11 @@ int main(int argc, char** argv) {
     app.add_option("--robot", robot_file, "robot document (mass, support polygon, soles for the feasibility check)");
     app.add_option("--window", window, "free steps of the reactive window (--push)")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
+    std::optional<double> max_step;
+    bool strict = false;
+    app.add_option("--max-step", max_step, "reach checked: longest step, m (default: the robot's max_step)")
+        ->check(io::cli::positive());
+    app.add_flag("--strict", strict, "an infeasible result is an error (exit 3, no output)");
     if (auto rc = io::cli::parse(app, argc, argv)) return *rc;
     io::check_outputs({{"-o", output}, {"--trajectory", trajectory}}, {{"FILE", input}, {"--push", push_file}, {"--robot", robot_file}});
     if (!change.empty() && !push_file.empty()) throw InputError("--change and --push are exclusive");
@@ -90,6 +100,9 @@ int main(int argc, char** argv) {
 
     const plan::FootstepsDocument source = plan::load_footsteps_document(input);
     const plan::Footsteps& steps = source.walk;
+    std::optional<robot::Robot> rob;
+    if (!robot_file.empty()) rob = robot::load_robot(robot_file);
+    const sim::FeasibilityOptions fopt{rob ? &*rob : nullptr, io::source_name(robot_file), max_step};
     io::Json doc;
     std::unique_ptr<io::OutputFile> traj;
     if (!trajectory.empty()) traj = std::make_unique<io::OutputFile>(trajectory);
@@ -104,11 +117,14 @@ int main(int argc, char** argv) {
       const plan::ComState x_at{Eigen::Vector2d(now.axis[0].x, now.axis[0].v), Eigen::Vector2d(now.axis[1].x, now.axis[1].v)};
       const plan::Plan replanned =  // validates --at too
           io::for_flag("--at", [&] { return react::replan_from(changed, steps, current, at, x_at); });
+      const plan::Plan spliced = react::splice(current, at, replanned);
       doc = plan::footsteps_to_json(changed, source.extra);
+      // (the analytic solution's ZMP; preview control's differs and is not checked)
+      doc["feasibility"] = sim::checked_feasibility(changed, &spliced, fopt, strict);
       if (traj) {
         io::for_flag("--dt", [&] { plan::check_sampling_period(current, dt); });
         if (method == "analytic")
-          plan::write_trajectory_csv(react::splice(current, at, replanned), dt, *traj);
+          plan::write_trajectory_csv(spliced, dt, *traj);
         else
           react::write_preview_modification_csv(steps, changed, at, dt, *traj);
       }
@@ -120,8 +136,6 @@ int main(int argc, char** argv) {
       react::PushReactionOptions ropt;
       ropt.window = window;
       ropt.placement = popt;
-      std::optional<robot::Robot> rob;
-      if (!robot_file.empty()) rob = robot::load_robot(robot_file);
       if (push.mass) ropt.mass = *push.mass;
       else if (rob) ropt.mass = rob->mass;
       else throw InputError(io::source_name(push_file) + ": /: no \"mass\" and no --robot: the total mass is needed by (26)-(27)");
@@ -138,6 +152,7 @@ int main(int argc, char** argv) {
       });
       doc = plan::footsteps_to_json(r.walk, source.extra);
       doc["reaction"] = react::push_reaction_to_json(r, steps);
+      doc["feasibility"] = sim::checked_feasibility(r.walk, &r.trajectory, fopt, strict);
       if (traj) {
         io::for_flag("--dt", [&] { plan::check_sampling_period(r.trajectory, dt); });
         plan::write_trajectory_csv(r.trajectory, dt, *traj);
@@ -148,8 +163,9 @@ int main(int argc, char** argv) {
           io::for_flag<react::WeightsError>("--weights", [&] { return react::place_footsteps(steps, popt); });
       doc = plan::footsteps_to_json(pl.result, source.extra);
       doc["reaction"] = react::placement_to_json(pl, steps);
+      const plan::Plan moved = plan::plan_analytic(pl.result);
+      doc["feasibility"] = sim::checked_feasibility(pl.result, &moved, fopt, strict);
       if (traj) {
-        const plan::Plan moved = plan::plan_analytic(pl.result);
         io::for_flag("--dt", [&] { plan::check_sampling_period(moved, dt); });
         plan::write_trajectory_csv(moved, dt, *traj);
       }

@@ -18,6 +18,7 @@
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/feasibility.h"
 #include "gaitkit/sim/lipm_plant.h"
 #include "gaitkit/sim/mujoco_plant.h"
 #include "gaitkit/sim/sweep.h"
@@ -94,6 +95,8 @@ struct Common {
 struct RunCommand {
   Common c;
   std::string push_file, log_out, summary_out, plant = "lipm", model;
+  std::optional<double> max_step;
+  bool strict = false;
 
   void add(CLI::App* app) {
     c.add(app, false);
@@ -104,18 +107,26 @@ struct RunCommand {
     app->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
     app->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
     app->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
+    app->add_option("--max-step", max_step, "reach checked: longest step, m (default: the robot's max_step)")
+        ->check(io::cli::positive());
+    app->add_flag("--strict", strict, "an infeasible walk (before or after the reactive steps) is an error: exit 3");
   }
 
   int operator()() {
     if (summary_out.empty()) summary_out = io::is_stdout_path(log_out) ? "" : "-";
     io::check_outputs({{"-o", log_out}, {"--summary", summary_out}},
-                      {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}});
+                      {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}, {"--model", model}});
     const plan::FootstepsDocument doc = plan::load_footsteps_document(c.walk);
     const plan::Footsteps& walk = doc.walk;
     const robot::Robot robot = robot::load_robot(c.robot);
     sim::SimConfig cfg = c.config();
     cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(c.strategy); });
     io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
+    // the walk as given (its ideal ZMP on the robot's soles), before anything is written
+    const plan::Plan ideal = plan::plan_analytic(walk);
+    const sim::FeasibilityOptions fopt{&robot, io::source_name(c.robot), max_step};
+    sim::Feasibility feasibility = sim::check_feasibility(walk, &ideal, fopt);
+    sim::report_feasibility(feasibility, strict);
     std::optional<sim::SimPush> push;
     if (!push_file.empty())
       push = sim::sim_push_from_document(io::load_document(push_file, "push"), push_file, plan::plan_analytic(walk));
@@ -139,6 +150,13 @@ struct RunCommand {
     }
     const sim::SimResult res =
         loop.run(*body, push, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
+    if (!res.modified_steps.empty()) {  // the steps the reactive stepping moved (its ZMP is the plant's, saturated)
+      sim::FeasibilityOptions after = fopt;
+      after.context = "after the reactive steps";
+      const sim::Feasibility moved = sim::check_feasibility(res.final_walk, nullptr, after);
+      sim::report_feasibility(moved, strict);
+      feasibility.violations.insert(feasibility.violations.end(), moved.violations.begin(), moved.violations.end());
+    }
     std::unique_ptr<io::OutputFile> meta, summary;
     if (log && !log->is_stdout()) {
       meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
@@ -146,7 +164,9 @@ struct RunCommand {
     }
     if (!summary_out.empty()) {
       summary = std::make_unique<io::OutputFile>(summary_out);
-      summary->write(sim::summary_to_json(res, cfg, robot, push).dump(2) + "\n");
+      io::Json j = sim::summary_to_json(res, cfg, robot, push);
+      j["feasibility"] = sim::feasibility_to_json(feasibility);
+      summary->write(j.dump(2) + "\n");
     }
     if (csv) csv->flush();
     if (log) log->commit();

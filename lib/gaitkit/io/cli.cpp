@@ -26,6 +26,9 @@ int run_tool(const char* tool_name, const std::function<int()>& body) {
     const std::string m = e.what(), prefix = tool + ": ";
     std::fprintf(stderr, "%s%s\n", m.rfind(prefix, 0) == 0 ? "" : prefix.c_str(), m.c_str());
     return kExitInput;
+  } catch (const InfeasibleError& e) {
+    std::fprintf(stderr, "%s: infeasible: %s\n", tool_name, e.what());
+    return kExitNumerical;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "%s: numerical failure: %s\n", tool_name, e.what());
     return kExitNumerical;

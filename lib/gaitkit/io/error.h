@@ -8,6 +8,9 @@
 //   NumericalError       a well-formed problem failed numerically:        3    "<tool>: numerical failure: <msg>"
 //                        singular QP, infeasible bounds, non-converged
 //                        fit; the message says which
+//   InfeasibleError      (a NumericalError) the result is physically         3    "<tool>: infeasible: <msg>"
+//                        impossible and the user asked for --strict
+//                        (sim/feasibility.h)
 //   io::BrokenPipe       the reader of standard output went away          0    nothing
 //                        (`| head`)
 //   anything else        a bug in gaitkit                                 1    "<tool>: internal error: <msg>"
@@ -42,6 +45,13 @@ class FlagError : public InputError {
 class NumericalError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// A result that is physically impossible (ZMP off the soles, crossing feet, out of reach)
+/// where the user asked for feasible results only (--strict): exit 3, no output.
+class InfeasibleError : public NumericalError {
+ public:
+  using NumericalError::NumericalError;
 };
 
 }  // namespace gaitkit

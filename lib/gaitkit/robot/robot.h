@@ -101,6 +101,7 @@ struct Robot {
   Posture posture;                    ///< joint values used (joints not listed: 0)
   std::optional<Leveling> leveling;   ///< absent if hand-written
   std::optional<double> step_cycle;   ///< nominal step cycle of the walking pattern, s
+  std::optional<double> max_step;     ///< reach: longest step (stance to landing foot, horizontal), m
 
   const Foot& foot(Side s) const { return feet[index(s)]; }
   Foot& foot(Side s) { return feet[index(s)]; }

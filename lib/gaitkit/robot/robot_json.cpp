@@ -87,6 +87,7 @@ io::Json robot_to_json(const Robot& r) {
   j["com_height"] = r.com_height;
   j["omega"] = r.omega;
   if (r.step_cycle) j["step_cycle"] = *r.step_cycle;
+  if (r.max_step) j["max_step"] = *r.max_step;
   for (Side s : kSides) {
     const Foot& f = r.foot(s);
     io::Json jf = io::Json::object();
@@ -161,6 +162,7 @@ Robot robot_from_document(const io::Document& doc) {
     r.omega = w;
   }
   if (root.has("step_cycle")) r.step_cycle = root["step_cycle"].number();
+  if (root.has("max_step")) r.max_step = root["max_step"].number();
 
   if (root.has("feet") == root.has("sole"))
     root.fail(root.has("feet") ? "give either \"feet\" or the shorthand \"sole\", not both"

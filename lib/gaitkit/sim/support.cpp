@@ -82,4 +82,22 @@ Eigen::Vector2d Polygon::project(const Eigen::Vector2d& p) const {
   return closest_on_boundary(v_, p);
 }
 
+double Polygon::overlap_depth(const Polygon& other) const {
+  if (v_.size() < 3 || other.v_.size() < 3) return -std::numeric_limits<double>::infinity();
+  double depth = std::numeric_limits<double>::infinity();
+  for (const Polygon* poly : {this, &other})
+    for (std::size_t i = 0; i < poly->v_.size(); ++i) {
+      const Eigen::Vector2d e = poly->v_[(i + 1) % poly->v_.size()] - poly->v_[i];
+      const Eigen::Vector2d n = Eigen::Vector2d(-e.y(), e.x()).normalized();
+      double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+      int k = 0;
+      for (const Polygon* q : {this, &other}) {
+        for (const auto& v : q->v_) lo[k] = std::min(lo[k], n.dot(v)), hi[k] = std::max(hi[k], n.dot(v));
+        ++k;
+      }
+      depth = std::min(depth, std::min(hi[0], hi[1]) - std::max(lo[0], lo[1]));
+    }
+  return depth;
+}
+
 }  // namespace gaitkit::sim

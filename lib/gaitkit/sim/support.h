@@ -23,6 +23,9 @@ class Polygon {
   double signed_distance(const Eigen::Vector2d& p) const;
   /// The closest point of the polygon (p itself when inside).
   Eigen::Vector2d project(const Eigen::Vector2d& p) const;
+  /// How deep two polygons interpenetrate (separating-axis test: the smallest overlap of
+  /// their projections on the edge normals of both); <= 0 when they do not intersect.
+  double overlap_depth(const Polygon& other) const;
 
  private:
   std::vector<Eigen::Vector2d> v_;

@@ -1,0 +1,182 @@
+// Feasibility of the walks the tools write (issue 15, item 1): the ZMP within the support
+// polygon, no crossing or overlapping feet, steps within reach; the "feasibility" block,
+// the warnings and --strict (exit 3, no output).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/plan.h"
+#include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/feasibility.h"
+#include "support/plans.h"
+#include "support/test_support.h"
+
+using namespace gaitkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tool(const std::string& name) { return test::tool(name).string(); }
+std::string data(const std::string& rel) { return (test::source_dir() / "data" / rel).string(); }
+
+plan::Footsteps straight() { return plan::load_footsteps(data("plans/straight.json")); }
+
+// The block validates against its schema (schemas/feasibility.schema.json).
+void expect_valid_block(const io::Json& block) {
+  EXPECT_NO_THROW(io::parse_document(block.dump(), "feasibility", "feasibility")) << block.dump(1);
+}
+
+std::vector<std::string> kinds(const sim::Feasibility& f) {
+  std::vector<std::string> k;
+  for (const auto& v : f.violations) k.push_back(sim::to_string(v.kind));
+  return k;
+}
+
+}  // namespace
+
+TEST(Feasibility, TheShippedWalksAreFeasibleOnBothSoles) {
+  const robot::Robot rob = robot::load_robot(data("robots/robot.json"));
+  for (const char* name : {"straight", "turning", "stairs", "shortwalk", "single-start"}) {
+    const plan::Footsteps w = plan::load_footsteps(data(std::string("plans/") + name + ".json"));
+    const plan::Plan p = plan::plan_analytic(w);
+    for (const robot::Robot* r : {&rob, static_cast<const robot::Robot*>(nullptr)}) {
+      const sim::Feasibility f = sim::check_feasibility(w, &p, {r, "robot.json", 0.45});
+      EXPECT_TRUE(f.feasible()) << name << ": " << (f.feasible() ? "" : f.violations[0].message);
+      expect_valid_block(sim::feasibility_to_json(f));
+    }
+  }
+}
+
+TEST(Feasibility, CrossingFeetInTheStanceFootsFrame) {
+  plan::Footsteps w = straight();
+  w.steps[3].position.y() = 0.1;  // the right foot of step 3 left of the left foot of step 2 (y = 0.095)
+  const sim::Feasibility f = sim::check_feasibility(w, nullptr, {});
+  ASSERT_EQ(kinds(f), (std::vector<std::string>{"crossing", "overlap", "crossing", "overlap"}));
+  EXPECT_EQ(f.violations[0].message,
+            "steps 2 and 3 cross: the right foot (step 3) is 0.005 m to the left of the left foot (step 2), in its frame");
+  EXPECT_EQ(f.violations[0].steps, (std::vector<int>{2, 3}));
+  EXPECT_NEAR(f.violations[0].amount, 0.005, 1e-12);
+  // in the frame of the earlier foot: a turned stance foot turns "left"
+  plan::Footsteps t = straight();
+  for (auto& s : t.steps) s.yaw = M_PI / 2, s.position = Eigen::Vector3d(-s.position.y(), s.position.x(), 0);
+  EXPECT_TRUE(sim::check_feasibility(t, nullptr, {}).feasible());
+}
+
+TEST(Feasibility, OverlappingSolesAndReach) {
+  plan::Footsteps w = straight();
+  w.steps[5].position = Eigen::Vector3d(0.65, -0.005, 0);  // 0.1 m right of step 4: the soles are 0.14 m wide
+  const sim::Feasibility f = sim::check_feasibility(w, nullptr, {nullptr, "", 0.3});
+  ASSERT_EQ(kinds(f), (std::vector<std::string>{"overlap", "reach"}));
+  EXPECT_EQ(f.violations[0].message, "the soles of steps 4 and 5 overlap by 0.040 m");
+  EXPECT_EQ(f.violations[1].message, "step 6 lands 0.364 m from step 5, beyond the reach of 0.300 m");
+  EXPECT_EQ(f.violations[1].steps, (std::vector<int>{5, 6}));
+  // the reach comes from the robot document when no max_step is given; none: not checked
+  robot::Robot rob = robot::load_robot(data("robots/robot.json"));
+  EXPECT_FALSE(sim::check_feasibility(straight(), nullptr, {&rob, "robot.json", std::nullopt}).max_step);
+  rob.max_step = 0.1;
+  EXPECT_EQ(kinds(sim::check_feasibility(straight(), nullptr, {&rob, "robot.json", std::nullopt})).size(), 9u);
+  EXPECT_TRUE(sim::check_feasibility(straight(), nullptr, {&rob, "robot.json", 0.3}).feasible());
+}
+
+TEST(Feasibility, ZmpOutsideTheSoleIsFoundWithItsIntervalAndWorstInstant) {
+  plan::Footsteps w = straight();
+  w.zmp_ini = Eigen::Vector3d(0.2, 0, 0);  // the ZMP at the start of every single support 0.2 m ahead of the ankle
+  const plan::Plan p = plan::plan_analytic(w);
+  const sim::Feasibility f = sim::check_feasibility(w, &p, {});
+  ASSERT_FALSE(f.feasible());
+  const sim::Violation& v = f.violations.front();
+  EXPECT_EQ(sim::to_string(v.kind), std::string("zmp-outside-support"));
+  EXPECT_NEAR(v.amount, 0.2 - 0.12, 1e-9);  // default sole: 0.12 m ahead of the step position
+  EXPECT_LE(v.t_start, v.t_worst);
+  EXPECT_LE(v.t_worst, v.t_end);
+  EXPECT_EQ(f.soles, "the default sole 0.24 x 0.14 m (no robot document)");
+  expect_valid_block(sim::feasibility_to_json(f));
+}
+
+// The issue's two examples, as a user runs them.
+TEST(FeasibilityCli, ImpossibleResultsAreReportedInTheBlockAndOnStderr) {
+  test::TempDir tmp;
+  const auto r = test::run("cd " + tmp.path().string() + " && " + tool("gait-react") + " " + data("plans/straight.json") +
+                           " --at 2.5 --change 3:x=0.55,y=0.1 -o w.json --trajectory t.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err,
+            "gait-react: warning: infeasible: the ZMP leaves the support polygon (SS on step 2) from t = 2.509 to 2.591 s, by "
+            "up to 0.746 m (at t = 2.55 s, ZMP (-0.332, -0.597))\n"
+            "gait-react: warning: infeasible: steps 2 and 3 cross: the right foot (step 3) is 0.005 m to the left of the "
+            "left foot (step 2), in its frame\n"
+            "gait-react: warning: infeasible: steps 3 and 4 cross: the left foot (step 4) is 0.005 m to the right of the "
+            "right foot (step 3), in its frame\n"
+            "gait-react: warning: infeasible: the soles of steps 3 and 4 overlap by 0.135 m\n");
+  const io::Json doc = io::load_document((tmp / "w.json").string(), "footsteps").root;
+  const io::Json& b = doc["feasibility"];
+  expect_valid_block(b);
+  EXPECT_FALSE(b["feasible"].get<bool>());
+  EXPECT_EQ(b["violations"].size(), 4u);
+  EXPECT_EQ(b["violations"][0]["kind"], "zmp-outside-support");
+  EXPECT_EQ(b["violations"][0]["worst_t_s"], 2.55);
+  EXPECT_EQ(b["checked"]["zmp_support"], "the default sole 0.24 x 0.14 m (no robot document)");
+  // the QP of the first README example before issue 15 (both axes): the last feet overlap
+  const auto q = test::run("cd " + tmp.path().string() + " && " + tool("gait-react") + " " + data("plans/single-start.json") +
+                           " --weights 1,1,2,4 -o moved.json --robot " + data("robots/robot.json"));
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_NE(q.err.find("gait-react: warning: infeasible: the soles of steps 3 and 4 overlap by "), std::string::npos) << q.err;
+  const io::Json moved = io::Json::parse(test::read_file(tmp / "moved.json"));
+  EXPECT_FALSE(moved["feasibility"]["feasible"].get<bool>());
+  EXPECT_EQ(moved["feasibility"]["checked"]["zmp_support"], "the soles of " + data("robots/robot.json"));
+}
+
+TEST(FeasibilityCli, StrictExits3WithNoOutput) {
+  test::TempDir tmp;
+  const auto r = test::run("cd " + tmp.path().string() + " && " + tool("gait-react") + " " + data("plans/straight.json") +
+                           " --at 2.5 --change 3:x=0.55,y=0.1 --strict -o w.json --trajectory t.csv");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err,
+            "gait-react: infeasible: the ZMP leaves the support polygon (SS on step 2) from t = 2.509 to 2.591 s, by up to "
+            "0.746 m (at t = 2.55 s, ZMP (-0.332, -0.597)) (and 3 more violations)\n");
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
+  // reach from --max-step, in gait-plan and gait-sim too
+  const auto p = test::run("cd " + tmp.path().string() + " && " + tool("gait-plan") + " " + data("plans/straight.json") +
+                           " --max-step 0.2 --strict -o t.csv --json p.json");
+  EXPECT_EQ(p.exit_code, 3);
+  EXPECT_EQ(p.err,
+            "gait-plan: infeasible: step 2 lands 0.276 m from step 1, beyond the reach of 0.200 m (and 6 more violations)\n");
+  const auto s = test::run("cd " + tmp.path().string() + " && " + tool("gait-sim") + " run " + data("plans/straight.json") +
+                           " --robot " + data("robots/robot.json") + " --max-step 0.2 --strict -o log.csv --summary s.json");
+  EXPECT_EQ(s.exit_code, 3);
+  EXPECT_EQ(s.err.rfind("gait-sim: infeasible: step 2 lands 0.276 m from step 1", 0), 0u) << s.err;
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
+}
+
+TEST(FeasibilityCli, TheShippedExamplesWriteAFeasibleBlock) {
+  test::TempDir tmp;
+  const std::string cd = "cd " + test::source_dir().string() + " && ";
+  const std::string o = tmp.path().string() + "/";
+  struct Case {
+    std::string command, document, pointer;
+  };
+  const std::vector<Case> cases = {
+      {tool("gait-plan") + " data/plans/straight.json -o " + o + "a.csv --json " + o + "a.json", "a.json", "/feasibility"},
+      {tool("gait-plan") + " data/plans/turning.json --robot data/robots/robot.json -o " + o + "b.csv --json " + o + "b.json",
+       "b.json", "/feasibility"},
+      {tool("gait-react") + " data/plans/single-start.json --weights 1,1,2,4 --axes x -o " + o + "c.json --trajectory " + o +
+           "c.csv",
+       "c.json", "/feasibility"},
+      {tool("gait-react") + " data/plans/straight.json --at 2.5 --change 4:x=0.7,y=0.12 --trajectory " + o + "d.csv -o " + o +
+           "d.json",
+       "d.json", "/feasibility"},
+      {tool("gait-react") + " data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o " + o + "e.json", "e.json",
+       "/feasibility"},
+      {tool("gait-sim") + " run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json -o " +
+           o + "f.csv --summary " + o + "f.json",
+       "f.json", "/feasibility"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::run(cd + c.command);
+    ASSERT_EQ(r.exit_code, 0) << c.command << "\n" << r.err;
+    EXPECT_EQ(r.err, "") << c.command;
+    const io::Json block = io::Json::parse(test::read_file(tmp / c.document))[io::Json::json_pointer(c.pointer)];
+    expect_valid_block(block);
+    EXPECT_TRUE(block["feasible"].get<bool>()) << c.command << "\n" << block.dump(1);
+  }
+}
