@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "gaitkit/plan/plan_io.h"
 #include "support/plans.h"
@@ -218,4 +219,40 @@ TEST(GaitPlanCli, UsageErrorsExit2) {
   const auto r = test::run(gait_plan() + " /nonexistent/plan.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "gait-plan: /nonexistent/plan.json: cannot open file\n");
+}
+
+// t = k dt exactly at dt's precision (227 of the 1701 rows of straight.csv carried float
+// noise, 0.17500000000000002); a --dt that does not sample the walk on a whole grid is a
+// usage error, not a silently shorter last interval.
+TEST(GaitPlanCli, TimesAreKDtAtDtsPrecisionAndDtMustDivideTheWalk) {
+  const std::string walk = (test::source_dir() / "data/plans/straight.json").string();
+  const auto r = test::run(gait_plan() + " " + walk + " --dt 0.005");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string line;
+  std::getline(in, line);
+  std::size_t k = 0;
+  while (std::getline(in, line)) {
+    const std::string t = line.substr(0, line.find(','));
+    char want[32];
+    std::snprintf(want, sizeof want, "%.3f", double(k) * 0.005);
+    std::string w = want;
+    while (w.back() == '0') w.pop_back();
+    if (w.back() == '.') w.pop_back();
+    ASSERT_EQ(t, w) << "row " << k;
+    ++k;
+  }
+  EXPECT_EQ(k, 1701u);  // 8.5 s at 5 ms, both ends
+  struct Case {
+    std::string dt, message;
+  };
+  for (const Case& c : {Case{"0.003", "gait-plan: --dt: the sampling period 0.003 s does not divide the duration of the walk, "
+                                      "8.5 s (the last interval would be shorter)\n"},
+                        Case{"10", "gait-plan: --dt: the sampling period 10 s is longer than the walk (8.5 s)\n"}}) {
+    test::TempDir tmp;
+    const auto bad = test::run(gait_plan() + " " + walk + " --dt " + c.dt + " -o " + (tmp / "t.csv").string());
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_EQ(bad.err, c.message);
+    EXPECT_FALSE(fs::exists(tmp / "t.csv"));
+  }
 }

@@ -116,3 +116,26 @@ TEST(GaitSimCli, MaxDeviationZeroMeansNoMovement) {
   for (const auto& m : moved["modified_steps"])
     for (const auto& d : m["delta"]) EXPECT_LE(std::abs(d.get<double>()), 0.25 + 1e-9);
 }
+
+// The summary's push block is a push document (it reads back to the same push); the noise
+// parameters carry their units.
+TEST(GaitSimCli, SummaryPushBlockIsAPushDocumentAndKeysCarryUnits) {
+  test::TempDir tmp;
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  const std::string pushp = (test::source_dir() / "data/pushes/forward.json").string();
+  const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + pushp + " --force-noise 2 -o " +
+                           (tmp / "log.csv").string() + " --summary " + (tmp / "s.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Json push = io::Json::parse(test::read_file(tmp / "s.json"))["parameters"]["push"];
+  test::write_file(tmp / "again.json", push.dump());
+  EXPECT_NO_THROW(io::load_document((tmp / "again.json").string(), "push")) << push.dump();
+  const auto again = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + (tmp / "again.json").string() +
+                               " --force-noise 2 --summary " + (tmp / "s2.json").string());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(test::read_file(tmp / "s.json"), test::read_file(tmp / "s2.json"));  // the same run
+  const io::Json sensors = io::Json::parse(test::read_file(tmp / "log.csv.meta.json"))["sensors"];
+  EXPECT_EQ(sensors["force"], (io::Json{{"std_n", 2.0}, {"bias_n", 0.0}, {"delay_s", 0.0}}));
+  EXPECT_TRUE(sensors["torque"].contains("std_nm"));
+  EXPECT_TRUE(sensors["imu"].contains("std_mps2"));
+}

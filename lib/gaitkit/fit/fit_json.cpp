@@ -111,8 +111,8 @@ io::Json fit_to_json(const FitResult& r, const FitOptions& opt) {
                     {"push",
                      {{"detected", l.push_detected},
                       {"window_s", l.push_window ? io::Json{(*l.push_window)[0], (*l.push_window)[1]} : io::Json(nullptr)},
-                      {"peak", l.push_peak},
-                      {"threshold", l.push_threshold}}},
+                      {"peak_n", l.push_peak},
+                      {"threshold_n", l.push_threshold}}},
                     {"residual_rms", rms},
                     {"residual_scale", scale}});
   }

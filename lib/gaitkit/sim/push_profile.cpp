@@ -105,6 +105,7 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
     if (!root.has("profile_csv")) root.fail("profile \"csv\" needs \"profile_csv\"");
     std::filesystem::path csv = root["profile_csv"].string();
     if (csv.is_relative() && path != "-") csv = std::filesystem::path(path).parent_path() / csv;
+    p.profile_csv = csv.string();
     std::istringstream in([&] {
       try {
         return io::read_text(csv.string());
@@ -148,13 +149,16 @@ SimPush sim_push_from_document(const io::Document& doc, const std::string& path,
 
 io::Json sim_push_to_json(const SimPush& p) {
   const char* names[3] = {"rectangle", "half-sine", "csv"};
-  return {{"onset_s", p.onset},
-          {"duration_s", p.duration},
-          {"profile", names[int(p.profile)]},
-          {"magnitude_n", p.magnitude},
-          {"direction_deg", p.direction * 180.0 / kPi},
-          {"height_m", p.height},
-          {"impulse_ns", p.impulse()}};
+  io::Json j = {{"schema", "gaitkit.push/1"}, {"onset", {{"time", p.onset}}}, {"profile", names[int(p.profile)]},
+                {"height", p.height}};
+  if (p.profile == Profile::Series) {
+    j["profile_csv"] = p.profile_csv;
+  } else {
+    j["duration"] = p.duration;
+    j["magnitude"] = p.magnitude;
+    j["direction_deg"] = p.direction * 180.0 / kPi;
+  }
+  return j;
 }
 
 }  // namespace gaitkit::sim

@@ -22,6 +22,7 @@ struct SimPush {
   double direction = 0;    ///< rad, from +x towards +y
   double height = 0;       ///< application height (recorded; the LIPM plant applies it at the COG)
   std::vector<std::array<double, 4>> series;  ///< [t from onset, fx, fy, fz] for Profile::Series
+  std::string profile_csv;                    ///< Profile::Series: the file it was read from
 
   Eigen::Vector3d force(double t) const;  ///< applied force at absolute time t
   double impulse() const;                  ///< N s, |integral of the force|
@@ -40,6 +41,8 @@ void check_push_onset(const plan::Plan& plan, double onset, const std::string& d
 /// relative to the push document's directory.
 SimPush sim_push_from_document(const io::Document& doc, const std::string& path, const plan::Plan& plan);
 
+/// The push as a gaitkit.push/1 document of the simulation form (onset as a time; the
+/// CSV file of a csv profile), which sim_push_from_document reads back to the same push.
 io::Json sim_push_to_json(const SimPush& p);
 
 }  // namespace gaitkit::sim

@@ -15,7 +15,9 @@ io::Json poles_json(const control::Poles& p) {
   return j;
 }
 
-io::Json noise_json(const ChannelNoise& n) { return {{"std", n.std}, {"bias", n.bias}, {"delay_s", n.delay}}; }
+io::Json noise_json(const ChannelNoise& n, const std::string& unit) {
+  return {{"std_" + unit, n.std}, {"bias_" + unit, n.bias}, {"delay_s", n.delay}};
+}
 
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push) {

@@ -16,7 +16,8 @@ struct SimResult;
 
 /// Poles as numbers, {"re", "im"} objects for complex ones, "-inf" for the limit pole.
 io::Json poles_json(const control::Poles& p);
-io::Json noise_json(const ChannelNoise& n);
+/// {"std_<unit>", "bias_<unit>", "delay_s"}: `unit` is the channel's ("n", "nm", "mps2").
+io::Json noise_json(const ChannelNoise& n, const std::string& unit);
 
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push);
