@@ -132,14 +132,14 @@ TEST(SweepShards, MergeRefusesMissingForeignPartialAndRepeatedParts) {
   for (const auto& c : cases) {
     const auto r = test::run("cd " + q(tmp.path()) + " && " + sim_tool() + " merge " + c.parts + " -o map.csv");
     EXPECT_EQ(r.exit_code, 2) << c.parts;
-    EXPECT_EQ(r.err, c.message) << c.parts;
+    EXPECT_EQ(r.err, "gait-sim: " + c.message) << c.parts;
     EXPECT_FALSE(std::filesystem::exists(tmp / "map.csv")) << c.parts;
   }
   // a resume state of another sweep or shard is refused too
   std::filesystem::copy_file(tmp / "partial.csv", tmp / "m.csv.resume");
   auto r = test::run("cd " + q(tmp.path()) + " && " + sweep("--shard 1/3 --resume -o m.csv"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "m.csv.resume: the resume state of shard 2/3; this run is shard 1/3\n");
+  EXPECT_EQ(r.err, "gait-sim: m.csv.resume: the resume state of shard 2/3; this run is shard 1/3\n");
   r = test::run("cd " + q(tmp.path()) + " && " + sweep("--shard 2/3 --seed 7 --resume -o m.csv"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("m.csv.resume: the resume state of another sweep (fingerprint " + fp + "; this sweep has "),
@@ -205,10 +205,10 @@ TEST(SweepShards, PushesOutsideTheWalkAreRefused) {
   test::TempDir tmp;
   auto r = test::run(sim_tool() + " sweep " + inputs() + " -q --onset 50,500 -o " + q(tmp / "map.csv"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "--onset: a push at 52.7 s (onset 50 s) starts outside the walk [0, 8.5) s\n");
+  EXPECT_EQ(r.err, "gait-sim: --onset: a push at 52.7 s (onset 50 s) starts outside the walk [0, 8.5) s\n");
   r = test::run(sim_tool() + " sweep " + inputs() + " -q --onset=-3 -o " + q(tmp / "map.csv"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "--onset: a push at -0.3 s (onset -3 s) starts outside the walk [0, 8.5) s\n");
+  EXPECT_EQ(r.err, "gait-sim: --onset: a push at -0.3 s (onset -3 s) starts outside the walk [0, 8.5) s\n");
   EXPECT_FALSE(std::filesystem::exists(tmp / "map.csv"));
   struct Case {
     std::string onset, message;
@@ -220,7 +220,7 @@ TEST(SweepShards, PushesOutsideTheWalkAreRefused) {
                                             R"(,"duration":0.1,"magnitude":50,"direction_deg":0})");
     r = test::run("cd " + q(tmp.path()) + " && " + sim_tool() + " run " + inputs() + " --push push.json -o log.csv");
     EXPECT_EQ(r.exit_code, 2) << c.onset;
-    EXPECT_EQ(r.err, c.message);
+    EXPECT_EQ(r.err, "gait-sim: " + c.message);
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
 }

@@ -19,6 +19,13 @@ io::Json noise_json(const ChannelNoise& n, const std::string& unit) {
   return {{"std_" + unit, n.std}, {"bias_" + unit, n.bias}, {"delay_s", n.delay}};
 }
 
+io::Json sensors_json(const SensorSetup& s) {
+  return {{"force", noise_json(s.force, "n")},
+          {"torque", noise_json(s.torque, "nm")},
+          {"imu", noise_json(s.imu, "mps2")},
+          {"seed", s.seed}};
+}
+
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push) {
   io::Json mods = io::Json::array();

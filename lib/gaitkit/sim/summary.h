@@ -18,6 +18,8 @@ struct SimResult;
 io::Json poles_json(const control::Poles& p);
 /// {"std_<unit>", "bias_<unit>", "delay_s"}: `unit` is the channel's ("n", "nm", "mps2").
 io::Json noise_json(const ChannelNoise& n, const std::string& unit);
+/// {"force", "torque", "imu", "seed"}: the sensor noise of a run (sidecar, sweep fingerprint).
+io::Json sensors_json(const SensorSetup& s);
 
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push);

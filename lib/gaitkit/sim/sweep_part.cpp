@@ -38,11 +38,7 @@ io::Json config_json(const SimConfig& c) {
           {"window", c.window},
           {"replan_period_s", c.replan_period},
           {"shift_selector", c.shift_selector},
-          {"sensors",
-           {{"force", noise_json(c.sensors.force)},
-            {"torque", noise_json(c.sensors.torque)},
-            {"imu", noise_json(c.sensors.imu)},
-            {"seed", c.sensors.seed}}}};
+          {"sensors", sensors_json(c.sensors)}};
 }
 
 io::Json axes_json(const SweepAxes& a) {
