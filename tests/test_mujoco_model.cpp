@@ -15,6 +15,7 @@
 #include "gaitkit/robot/posture_json.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/robot/urdf.h"
+#include "gaitkit/sim/mjcf_export.h"
 #include "gaitkit/sim/mujoco_model.h"
 #include "support/test_support.h"
 
@@ -110,7 +111,7 @@ void expect_stands(const sim::MujocoModel& mm, double mass, double gravity) {
               fs::path(mm.source).filename().c_str(), s.pelvis_drop * 1e3, s.pelvis_shift * 1e3, s.contact_fz, mg,
               s.ft_fz, s.below_sensors, s.zmp_vs_cop, s.foot_zmp_vs_cop, s.imu_acc, s.step_us, s.step_cpu_us);
   EXPECT_LT(std::abs(s.pelvis_drop), 0.005);
-  EXPECT_LT(s.pelvis_shift, 0.02);  // the knees give ~0.01 rad under kp 3000: the pelvis moves back 4-8 mm
+  EXPECT_LT(s.pelvis_shift, 0.02);  // the knees give under load: the pelvis moves back a few mm
   EXPECT_NEAR(s.contact_fz, mg, 0.01 * mg);
   EXPECT_NEAR(s.ft_fz + s.below_sensors * gravity, mg, 0.01 * mg);
   EXPECT_EQ(s.below_sensors, 0.0);  // massless sole boxes, sensor links without mass
@@ -186,10 +187,11 @@ TEST(MujocoModel, ContractElementsAndParameters) {
     if (!j.movable()) continue;
     ++moving;
     const sim::ActuatedJoint& a = x.actuator(j.name);
-    EXPECT_EQ(m->actuator_gainprm[a.actuator * mjNGAIN], 3000) << j.name;
-    EXPECT_EQ(m->actuator_biasprm[a.actuator * mjNBIAS + 1], -3000) << j.name;
-    EXPECT_EQ(m->dof_damping[a.qvel], 300) << j.name;
-    EXPECT_EQ(m->dof_armature[a.qvel], 0.1) << j.name;
+    const sim::MjcfOptions defaults;
+    EXPECT_EQ(m->actuator_gainprm[a.actuator * mjNGAIN], defaults.kp) << j.name;
+    EXPECT_EQ(m->actuator_biasprm[a.actuator * mjNBIAS + 1], -defaults.kp) << j.name;
+    EXPECT_EQ(m->dof_damping[a.qvel], defaults.damping) << j.name;
+    EXPECT_EQ(m->dof_armature[a.qvel], defaults.armature) << j.name;
     ASSERT_TRUE(j.lower && j.upper && j.effort) << j.name;
     EXPECT_EQ(m->actuator_ctrlrange[2 * a.actuator], *j.lower) << j.name;
     EXPECT_EQ(m->actuator_ctrlrange[2 * a.actuator + 1], *j.upper) << j.name;

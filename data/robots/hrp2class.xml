@@ -23,12 +23,13 @@
     on the foot, gaitkit's F/T wrench, is minus that rotated to the world: sim::ft_wrench);
     imu_acc (accelerometer, reads +g up at rest), imu_gyro, imu_quat (framequat of the imu site).
   - actuators: one position actuator per moving non-mimic URDF joint, named as the joint,
-    kp 3000 N m/rad, ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited);
-    joints: damping 300 N m s/rad, armature 0.1 kg m^2, range = URDF limits.
-    Why: these gains stand both project robots (../shared/robots/MUJOCO.md); the same on every joint so
-    that the upper body holds the posture the COM was planned with; the Euler integrator takes joint
-    damping implicitly, so kd = 300 is stable at 1 ms on light links, and the armature (rotor inertia)
-    keeps kp dt^2 / (I + armature) small on them (a 0.3 kg gripper alone would be unstable).
+    kp 30000 N m/rad, ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited);
+    joints: damping 10 N m s/rad, armature 0.1 kg m^2, range = URDF limits.
+    Why: a stiff position servo (HRP-2's are), its D term on the velocity error is the controller's
+    (sim::MujocoPlant leads the target: u = q_ref + kd (q'_ref - q') / kp): MuJoCo's joint damping resists
+    every motion, and at 300 N m s/rad a swing leg at 3 rad/s needed more than its 300 N m effort and
+    never reached its step; the damping here is the gear's friction, integrated implicitly by Euler; the
+    armature (rotor inertia) keeps kp dt^2 / (I + armature) <= 0.3 on the lightest links.
     Mimic joints follow their master by an equality constraint.
   - option: timestep 0.001 s, integrator Euler, cone pyramidal, gravity 0 0 -9.81.
   - contacts (every geom): condim 3, friction 1 0.005 0.0001 (sliding, torsional, rolling),
@@ -56,46 +57,46 @@
       <geom type="box" size="0.1 0.13 0.08" pos="0 0 0.04" quat="1 0 0 0" />
       <body name="chest_yaw_link" pos="0 0 0.12" quat="1 0 0 0">
         <inertial pos="0 0 0.02" quat="1 0 0 0" mass="0.8" diaginertia="8e-04 8e-04 8e-04" />
-        <joint name="chest_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="300" armature="0.1" />
+        <joint name="chest_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="10" armature="0.1" />
         <body name="chest" pos="0 0 0" quat="1 0 0 0">
           <inertial pos="-0.01 0 0.3" quat="1 0 0 0" mass="20.7" diaginertia="0.5728725 0.5045625 0.37881" />
-          <joint name="chest_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-0.09 1.05" damping="300" armature="0.1" />
+          <joint name="chest_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-0.09 1.05" damping="10" armature="0.1" />
           <geom type="box" size="0.15 0.18 0.225" pos="-0.02 0 0.225" quat="1 0 0 0" />
           <body name="imu_link" pos="-0.13 0 0.118" quat="1 0 0 0">
             <site name="imu" pos="0 0 0" quat="1 0 0 0" />
           </body>
           <body name="neck_link" pos="0 0 0.46" quat="1 0 0 0">
             <inertial pos="0 0 0.02" quat="1 0 0 0" mass="0.3" diaginertia="0.000108 0.000108 0.000108" />
-            <joint name="neck_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="300" armature="0.1" />
+            <joint name="neck_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="10" armature="0.1" />
             <body name="head" pos="0 0 0" quat="1 0 0 0">
               <inertial pos="0.01 0 0.12" quat="0.7071067811865476 0 0 0.7071067811865476" mass="1.7" diaginertia="0.0145208333 0.0134441667 0.0102566667" />
-              <joint name="head_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-0.52 0.78" damping="300" armature="0.1" />
+              <joint name="head_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-0.52 0.78" damping="10" armature="0.1" />
               <geom type="box" size="0.1 0.09 0.125" pos="0.01 0 0.13" quat="1 0 0 0" />
             </body>
           </body>
           <body name="r_shoulder_pitch_link" pos="0 -0.25 0.4" quat="0.991444886682765 0 0.13052599997931216 0">
             <inertial pos="0 0 0" quat="1 0 0 0" mass="0.6" diaginertia="6e-04 6e-04 6e-04" />
-            <joint name="r_shoulder_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.261799" limited="true" range="-3.14 1.05" damping="300" armature="0.1" />
+            <joint name="r_shoulder_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.261799" limited="true" range="-3.14 1.05" damping="10" armature="0.1" />
             <body name="r_shoulder_roll_link" pos="0 0 0" quat="0.9961948255646447 -0.08715428571348197 0 0">
               <inertial pos="0 0 -0.03" quat="1 0 0 0" mass="0.6" diaginertia="6e-04 6e-04 6e-04" />
-              <joint name="r_shoulder_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="-0.17453" limited="true" range="-1.66 0.17" damping="300" armature="0.1" />
+              <joint name="r_shoulder_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="-0.17453" limited="true" range="-1.66 0.17" damping="10" armature="0.1" />
               <body name="r_upper_arm" pos="0 0 0" quat="1 0 0 0">
                 <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.7" diaginertia="0.0097147917 0.0097147917 0.00172125" />
-                <joint name="r_shoulder_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                <joint name="r_shoulder_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                 <geom type="cylinder" size="0.045 0.125" pos="0 0 -0.125" quat="1 0 0 0" />
                 <body name="r_forearm" pos="0 0 -0.25" quat="0.9659257972493452 0 -0.25881915348021844 0">
                   <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.3" diaginertia="0.0072908333 0.0072908333 0.00104" />
-                  <joint name="r_elbow" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.523599" limited="true" range="-2.4 0" damping="300" armature="0.1" />
+                  <joint name="r_elbow" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.523599" limited="true" range="-2.4 0" damping="10" armature="0.1" />
                   <geom type="cylinder" size="0.04 0.125" pos="0 0 -0.125" quat="1 0 0 0" />
                   <body name="r_wrist_yaw_link" pos="0 0 -0.25" quat="1 0 0 0">
                     <inertial pos="0 0 0" quat="1 0 0 0" mass="0.3" diaginertia="0.000108 0.000108 0.000108" />
-                    <joint name="r_wrist_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                    <joint name="r_wrist_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                     <body name="r_hand" pos="0 0 0" quat="1 0 0 0">
                       <inertial pos="0 0 -0.07" quat="1 0 0 0" mass="0.95" diaginertia="0.0020583333 0.0018366667 0.0007916667" />
-                      <joint name="r_wrist_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                      <joint name="r_wrist_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                       <body name="r_gripper_link" pos="0 0 -0.1" quat="0.9987502603949663 0.04997916927067833 0 0">
                         <inertial pos="0 0 -0.03" quat="1 0 0 0" mass="0.3" diaginertia="0.00018 1e-04 1e-04" />
-                        <joint name="r_gripper" type="hinge" pos="0 0 0" axis="1 0 0" ref="0.1" limited="true" range="-0.5 0.5" damping="300" armature="0.1" />
+                        <joint name="r_gripper" type="hinge" pos="0 0 0" axis="1 0 0" ref="0.1" limited="true" range="-0.5 0.5" damping="10" armature="0.1" />
                       </body>
                     </body>
                   </body>
@@ -105,27 +106,27 @@
           </body>
           <body name="l_shoulder_pitch_link" pos="0 0.25 0.4" quat="0.991444886682765 0 0.13052599997931216 0">
             <inertial pos="0 0 0" quat="1 0 0 0" mass="0.6" diaginertia="6e-04 6e-04 6e-04" />
-            <joint name="l_shoulder_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.261799" limited="true" range="-3.14 1.05" damping="300" armature="0.1" />
+            <joint name="l_shoulder_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.261799" limited="true" range="-3.14 1.05" damping="10" armature="0.1" />
             <body name="l_shoulder_roll_link" pos="0 0 0" quat="0.9961948255646447 0.08715428571348197 0 0">
               <inertial pos="0 0 -0.03" quat="1 0 0 0" mass="0.6" diaginertia="6e-04 6e-04 6e-04" />
-              <joint name="l_shoulder_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0.17453" limited="true" range="-0.17 1.66" damping="300" armature="0.1" />
+              <joint name="l_shoulder_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0.17453" limited="true" range="-0.17 1.66" damping="10" armature="0.1" />
               <body name="l_upper_arm" pos="0 0 0" quat="1 0 0 0">
                 <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.7" diaginertia="0.0097147917 0.0097147917 0.00172125" />
-                <joint name="l_shoulder_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                <joint name="l_shoulder_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                 <geom type="cylinder" size="0.045 0.125" pos="0 0 -0.125" quat="1 0 0 0" />
                 <body name="l_forearm" pos="0 0 -0.25" quat="0.9659257972493452 0 -0.25881915348021844 0">
                   <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.3" diaginertia="0.0072908333 0.0072908333 0.00104" />
-                  <joint name="l_elbow" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.523599" limited="true" range="-2.4 0" damping="300" armature="0.1" />
+                  <joint name="l_elbow" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.523599" limited="true" range="-2.4 0" damping="10" armature="0.1" />
                   <geom type="cylinder" size="0.04 0.125" pos="0 0 -0.125" quat="1 0 0 0" />
                   <body name="l_wrist_yaw_link" pos="0 0 -0.25" quat="1 0 0 0">
                     <inertial pos="0 0 0" quat="1 0 0 0" mass="0.3" diaginertia="0.000108 0.000108 0.000108" />
-                    <joint name="l_wrist_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                    <joint name="l_wrist_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                     <body name="l_hand" pos="0 0 0" quat="1 0 0 0">
                       <inertial pos="0 0 -0.07" quat="1 0 0 0" mass="0.95" diaginertia="0.0020583333 0.0018366667 0.0007916667" />
-                      <joint name="l_wrist_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-1.6 1.6" damping="300" armature="0.1" />
+                      <joint name="l_wrist_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="0" limited="true" range="-1.6 1.6" damping="10" armature="0.1" />
                       <body name="l_gripper_link" pos="0 0 -0.1" quat="0.9987502603949663 -0.04997916927067833 0 0">
                         <inertial pos="0 0 -0.03" quat="1 0 0 0" mass="0.3" diaginertia="0.00018 1e-04 1e-04" />
-                        <joint name="l_gripper" type="hinge" pos="0 0 0" axis="-1 0 0" ref="0.1" limited="true" range="-0.5 0.5" damping="300" armature="0.1" />
+                        <joint name="l_gripper" type="hinge" pos="0 0 0" axis="-1 0 0" ref="0.1" limited="true" range="-0.5 0.5" damping="10" armature="0.1" />
                       </body>
                     </body>
                   </body>
@@ -137,24 +138,24 @@
       </body>
       <body name="r_hip_yaw_link" pos="0 -0.09 0" quat="1 0 0 0">
         <inertial pos="0 0 0" quat="1 0 0 0" mass="0.4" diaginertia="4e-04 4e-04 4e-04" />
-        <joint name="r_hip_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="300" armature="0.1" />
+        <joint name="r_hip_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="10" armature="0.1" />
         <body name="r_hip_roll_link" pos="0 0 0" quat="1 0 0 0">
           <inertial pos="0 0 0" quat="1 0 0 0" mass="0.9" diaginertia="0.001296 0.001296 0.001296" />
-          <joint name="r_hip_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.6 0.35" damping="300" armature="0.1" />
+          <joint name="r_hip_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.6 0.35" damping="10" armature="0.1" />
           <body name="r_thigh" pos="0 0 0" quat="0.9743700204157045 0 -0.22495124652933046 0">
             <inertial pos="0 0 -0.11" quat="1 0 0 0" mass="3.2" diaginertia="0.02688 0.02688 0.00576" />
-            <joint name="r_hip_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.453786" limited="true" range="-2.2 0.7" damping="300" armature="0.1" />
+            <joint name="r_hip_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.453786" limited="true" range="-2.2 0.7" damping="10" armature="0.1" />
             <geom type="cylinder" size="0.06 0.15" pos="0 0 -0.15" quat="1 0 0 0" />
             <body name="r_shank" pos="0 0 -0.3" quat="0.90630770800642 0 0.42261843122153303 0">
               <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.8" diaginertia="0.014625 0.014625 0.00225" />
-              <joint name="r_knee" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.872665" limited="true" range="0 2.6" damping="300" armature="0.1" />
+              <joint name="r_knee" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.872665" limited="true" range="0 2.6" damping="10" armature="0.1" />
               <geom type="cylinder" size="0.05 0.15" pos="0 0 -0.15" quat="1 0 0 0" />
               <body name="r_ankle_pitch_link" pos="0 0 -0.3" quat="0.9781476028626799 0 -0.20791168080219347 0">
                 <inertial pos="0 0 0" quat="1 0 0 0" mass="0.4" diaginertia="0.000256 0.000256 0.000256" />
-                <joint name="r_ankle_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.418879" limited="true" range="-1.3 0.7" damping="300" armature="0.1" />
+                <joint name="r_ankle_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.418879" limited="true" range="-1.3 0.7" damping="10" armature="0.1" />
                 <body name="r_foot" pos="0 0 0" quat="1 0 0 0">
                   <inertial pos="0.015 -0.005 -0.075" quat="0 0.7071067811865476 0 0.7071067811865476" mass="1.3" diaginertia="0.0083633333 0.0064133333 0.0022966667" />
-                  <joint name="r_ankle_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.6 0.35" damping="300" armature="0.1" />
+                  <joint name="r_ankle_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.6 0.35" damping="10" armature="0.1" />
                   <body name="r_foot_ft_sensor" pos="0 0 -0.07" quat="1 0 0 0">
                     <geom name="rf_sole" type="box" size="0.12 0.07 0.01" pos="0.009999999999999998 -0.005 -0.025000000000000033" quat="1 0 0 0" />
                     <site name="rf_sensor" pos="0 0 0" quat="1 0 0 0" />
@@ -169,24 +170,24 @@
       </body>
       <body name="l_hip_yaw_link" pos="0 0.09 0" quat="1 0 0 0">
         <inertial pos="0 0 0" quat="1 0 0 0" mass="0.4" diaginertia="4e-04 4e-04 4e-04" />
-        <joint name="l_hip_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="300" armature="0.1" />
+        <joint name="l_hip_yaw" type="hinge" pos="0 0 0" axis="0 0 1" ref="0" limited="true" range="-0.78 0.78" damping="10" armature="0.1" />
         <body name="l_hip_roll_link" pos="0 0 0" quat="1 0 0 0">
           <inertial pos="0 0 0" quat="1 0 0 0" mass="0.9" diaginertia="0.001296 0.001296 0.001296" />
-          <joint name="l_hip_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.35 0.6" damping="300" armature="0.1" />
+          <joint name="l_hip_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.35 0.6" damping="10" armature="0.1" />
           <body name="l_thigh" pos="0 0 0" quat="0.9743700204157045 0 -0.22495124652933046 0">
             <inertial pos="0 0 -0.11" quat="1 0 0 0" mass="3.2" diaginertia="0.02688 0.02688 0.00576" />
-            <joint name="l_hip_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.453786" limited="true" range="-2.2 0.7" damping="300" armature="0.1" />
+            <joint name="l_hip_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.453786" limited="true" range="-2.2 0.7" damping="10" armature="0.1" />
             <geom type="cylinder" size="0.06 0.15" pos="0 0 -0.15" quat="1 0 0 0" />
             <body name="l_shank" pos="0 0 -0.3" quat="0.90630770800642 0 0.42261843122153303 0">
               <inertial pos="0 0 -0.12" quat="1 0 0 0" mass="1.8" diaginertia="0.014625 0.014625 0.00225" />
-              <joint name="l_knee" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.872665" limited="true" range="0 2.6" damping="300" armature="0.1" />
+              <joint name="l_knee" type="hinge" pos="0 0 0" axis="0 1 0" ref="0.872665" limited="true" range="0 2.6" damping="10" armature="0.1" />
               <geom type="cylinder" size="0.05 0.15" pos="0 0 -0.15" quat="1 0 0 0" />
               <body name="l_ankle_pitch_link" pos="0 0 -0.3" quat="0.9781476028626799 0 -0.20791168080219347 0">
                 <inertial pos="0 0 0" quat="1 0 0 0" mass="0.4" diaginertia="0.000256 0.000256 0.000256" />
-                <joint name="l_ankle_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.418879" limited="true" range="-1.3 0.7" damping="300" armature="0.1" />
+                <joint name="l_ankle_pitch" type="hinge" pos="0 0 0" axis="0 1 0" ref="-0.418879" limited="true" range="-1.3 0.7" damping="10" armature="0.1" />
                 <body name="l_foot" pos="0 0 0" quat="1 0 0 0">
                   <inertial pos="0.015 0.005 -0.075" quat="0 0.7071067811865476 0 0.7071067811865476" mass="1.3" diaginertia="0.0083633333 0.0064133333 0.0022966667" />
-                  <joint name="l_ankle_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.35 0.6" damping="300" armature="0.1" />
+                  <joint name="l_ankle_roll" type="hinge" pos="0 0 0" axis="1 0 0" ref="0" limited="true" range="-0.35 0.6" damping="10" armature="0.1" />
                   <body name="l_foot_ft_sensor" pos="0 0 -0.07" quat="1 0 0 0">
                     <geom name="lf_sole" type="box" size="0.12 0.07 0.01" pos="0.009999999999999998 0.005 -0.025000000000000033" quat="1 0 0 0" />
                     <site name="lf_sensor" pos="0 0 0" quat="1 0 0 0" />
@@ -202,36 +203,36 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="chest_yaw" joint="chest_yaw" kp="3000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-100 100" />
-    <position name="chest_pitch" joint="chest_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.09 1.05" forcelimited="true" forcerange="-200 200" />
-    <position name="neck_yaw" joint="neck_yaw" kp="3000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-20 20" />
-    <position name="head_pitch" joint="head_pitch" kp="3000" ctrllimited="true" ctrlrange="-0.52 0.78" forcelimited="true" forcerange="-20 20" />
-    <position name="r_shoulder_pitch" joint="r_shoulder_pitch" kp="3000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
-    <position name="r_shoulder_roll" joint="r_shoulder_roll" kp="3000" ctrllimited="true" ctrlrange="-1.66 0.17" forcelimited="true" forcerange="-60 60" />
-    <position name="r_shoulder_yaw" joint="r_shoulder_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
-    <position name="r_elbow" joint="r_elbow" kp="3000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
-    <position name="r_wrist_yaw" joint="r_wrist_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="r_wrist_pitch" joint="r_wrist_pitch" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="r_gripper" joint="r_gripper" kp="3000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
-    <position name="l_shoulder_pitch" joint="l_shoulder_pitch" kp="3000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
-    <position name="l_shoulder_roll" joint="l_shoulder_roll" kp="3000" ctrllimited="true" ctrlrange="-0.17 1.66" forcelimited="true" forcerange="-60 60" />
-    <position name="l_shoulder_yaw" joint="l_shoulder_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
-    <position name="l_elbow" joint="l_elbow" kp="3000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
-    <position name="l_wrist_yaw" joint="l_wrist_yaw" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="l_wrist_pitch" joint="l_wrist_pitch" kp="3000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="l_gripper" joint="l_gripper" kp="3000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
-    <position name="r_hip_yaw" joint="r_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
-    <position name="r_hip_roll" joint="r_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
-    <position name="r_hip_pitch" joint="r_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="r_knee" joint="r_knee" kp="3000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
-    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="r_ankle_roll" joint="r_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_yaw" joint="l_hip_yaw" kp="3000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_roll" joint="l_hip_roll" kp="3000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_pitch" joint="l_hip_pitch" kp="3000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="l_knee" joint="l_knee" kp="3000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
-    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="3000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="l_ankle_roll" joint="l_ankle_roll" kp="3000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
+    <position name="chest_yaw" joint="chest_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-100 100" />
+    <position name="chest_pitch" joint="chest_pitch" kp="30000" ctrllimited="true" ctrlrange="-0.09 1.05" forcelimited="true" forcerange="-200 200" />
+    <position name="neck_yaw" joint="neck_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-20 20" />
+    <position name="head_pitch" joint="head_pitch" kp="30000" ctrllimited="true" ctrlrange="-0.52 0.78" forcelimited="true" forcerange="-20 20" />
+    <position name="r_shoulder_pitch" joint="r_shoulder_pitch" kp="30000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
+    <position name="r_shoulder_roll" joint="r_shoulder_roll" kp="30000" ctrllimited="true" ctrlrange="-1.66 0.17" forcelimited="true" forcerange="-60 60" />
+    <position name="r_shoulder_yaw" joint="r_shoulder_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
+    <position name="r_elbow" joint="r_elbow" kp="30000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
+    <position name="r_wrist_yaw" joint="r_wrist_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <position name="r_wrist_pitch" joint="r_wrist_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <position name="r_gripper" joint="r_gripper" kp="30000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
+    <position name="l_shoulder_pitch" joint="l_shoulder_pitch" kp="30000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
+    <position name="l_shoulder_roll" joint="l_shoulder_roll" kp="30000" ctrllimited="true" ctrlrange="-0.17 1.66" forcelimited="true" forcerange="-60 60" />
+    <position name="l_shoulder_yaw" joint="l_shoulder_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
+    <position name="l_elbow" joint="l_elbow" kp="30000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
+    <position name="l_wrist_yaw" joint="l_wrist_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <position name="l_wrist_pitch" joint="l_wrist_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <position name="l_gripper" joint="l_gripper" kp="30000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
+    <position name="r_hip_yaw" joint="r_hip_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
+    <position name="r_hip_roll" joint="r_hip_roll" kp="30000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
+    <position name="r_hip_pitch" joint="r_hip_pitch" kp="30000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
+    <position name="r_knee" joint="r_knee" kp="30000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
+    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
+    <position name="r_ankle_roll" joint="r_ankle_roll" kp="30000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
+    <position name="l_hip_yaw" joint="l_hip_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
+    <position name="l_hip_roll" joint="l_hip_roll" kp="30000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
+    <position name="l_hip_pitch" joint="l_hip_pitch" kp="30000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
+    <position name="l_knee" joint="l_knee" kp="30000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
+    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
+    <position name="l_ankle_roll" joint="l_ankle_roll" kp="30000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
   </actuator>
   <sensor>
     <force name="rf_force" site="rf_sensor" />

@@ -57,8 +57,8 @@ namespace gaitkit::sim {
 struct MjcfOptions {
   /// How the model was made, recorded in the file (the command line).
   std::string command;
-  double kp = 3000;            ///< position gain, N m/rad (N/m), every actuator
-  double damping = 300;        ///< joint damping, N m s/rad, every hinge/slide joint
+  double kp = 30000;           ///< position gain, N m/rad (N/m), every actuator
+  double damping = 10;         ///< joint damping (gear friction), N m s/rad, every hinge/slide joint
   double armature = 0.1;       ///< kg m^2, every hinge/slide joint
   double sole_thickness = 0.02;  ///< m
   double timestep = 0.001;     ///< s

@@ -49,8 +49,13 @@ struct MujocoPlant::Impl {
   std::size_t k = 0;
   std::array<int, 2> foot_site{-1, -1};
   std::vector<int> dofs;            ///< IK variables: the free joint and the leg joints' dofs
-  std::vector<int> leg_actuators;   ///< actuators driven by the IK
-  std::vector<int> leg_qpos;        ///< their joints' qpos addresses
+  struct Servo {
+    int actuator = -1, qpos = -1, qvel = -1;
+    bool leg = false;   ///< driven by the IK (else held at `hold`)
+    double hold = 0;    ///< the posture's target (the model's initial control)
+    double q_prev = 0;  ///< the previous target, for its velocity
+  };
+  std::vector<Servo> servo;         ///< every actuator
   // the reference COG (the LIPM under the commanded ZMP)
   std::array<double, 2> xr{}, vr{};
   lipm::ExactStep step;
@@ -87,10 +92,9 @@ struct MujocoPlant::Impl {
       for (int b = mm.index.sensor_body[sd]; b > mm.index.root_body; b = M->body_parentid[b]) on_leg[std::size_t(b)] = true;
     for (int i = 0; i < 6; ++i) dofs.push_back(mm.index.root_qvel + i);
     for (const auto& [name, a] : mm.index.actuators) {
-      if (!on_leg[std::size_t(M->jnt_bodyid[a.joint])]) continue;
-      dofs.push_back(a.qvel);
-      leg_actuators.push_back(a.actuator);
-      leg_qpos.push_back(a.qpos);
+      const bool leg = on_leg[std::size_t(M->jnt_bodyid[a.joint])];
+      if (leg) dofs.push_back(a.qvel);
+      servo.push_back({a.actuator, a.qpos, a.qvel, leg});
     }
   }
 
@@ -122,7 +126,9 @@ struct MujocoPlant::Impl {
           s.t0 = t;
         }
         const plan::Step& goal = walk->steps[std::size_t(to)];
-        const double u = std::clamp((t - s.t0) / std::max(seg.t_end() - s.t0, 1e-9), 0.0, 1.0);
+        // touch down at `swing_fraction` of the single support and stand there for the rest
+        const double t_land = seg.t_start + opt.swing_fraction * seg.spec.duration;
+        const double u = std::clamp((t - s.t0) / std::max(t_land - s.t0, 1e-9), 0.0, 1.0);
         const double h = blend(u);
         s.cmd = s.from + h * (goal.position - s.from);
         s.cmd.z() += opt.swing_height * 0.5 * (1 - std::cos(2 * kPi * u));
@@ -173,8 +179,22 @@ struct MujocoPlant::Impl {
     }
   }
 
-  void command_joints() {
-    for (std::size_t j = 0; j < leg_actuators.size(); ++j) d->ctrl[leg_actuators[j]] = ik->qpos[leg_qpos[j]];
+  // The joint servos: MuJoCo's position actuator is the P term, kp (u - q); the D term acts on
+  // the velocity error through the same target, u = q_ref + (kd / kp) (q'_ref - q') with q'
+  // from the encoders, so that the damping does not resist the commanded motion; the model's
+  // joint damping b (gear friction) is led the same way, + (b / kp) q'_ref. q_ref: the IK
+  // solution on the legs, the posture (the model's initial targets) elsewhere.
+  void command_joints(bool moving) {
+    const mjModel* M = mm.model.get();
+    for (std::size_t j = 0; j < servo.size(); ++j) {
+      Servo& sv = servo[j];
+      const double q = sv.leg ? ik->qpos[sv.qpos] : sv.hold;
+      const double qd = moving ? (q - sv.q_prev) / dt : 0.0;
+      sv.q_prev = q;
+      const double kp = M->actuator_gainprm[sv.actuator * mjNGAIN];
+      const double b = M->dof_damping[sv.qvel];
+      d->ctrl[sv.actuator] = q + (opt.servo_kd * (qd - d->qvel[sv.qvel]) + b * qd) / kp;
+    }
   }
 
   // The COG estimate: forward kinematics from the encoders and the IMU orientation, relative
@@ -238,7 +258,8 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.solve_ik(Eigen::Vector3d(p0.axis[0].x, p0.axis[1].x, p0.com_z), foot, yaw, 60);
   for (int i = 0; i < M->nq; ++i) s.d->qpos[i] = s.ik->qpos[i];
   for (int i = 0; i < M->nv; ++i) s.d->qvel[i] = 0;
-  s.command_joints();
+  for (auto& sv : s.servo) sv.hold = s.d->ctrl[sv.actuator];  // the keyframe's posture targets
+  s.command_joints(false);
   mj_forward(M, s.d.get());
   for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
   s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
@@ -305,7 +326,8 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   Eigen::Vector3d com_target(s.xr[0], s.xr[1], ideal.com_z);
   for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
   s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations);
-  s.command_joints();
+  s.command_joints(true);
+
   // the push on the root body, at the push height
   const int rb = s.mm.index.root_body;
   const Eigen::Vector3d at = s.opt.push_height > 0

@@ -39,9 +39,11 @@ namespace gaitkit::sim {
 
 struct MujocoPlantOptions {
   double swing_height = 0.05;  ///< m, apex of the swing arch
+  double swing_fraction = 0.85;  ///< the swing foot lands at this fraction of the single support
   int ik_iterations = 2;       ///< DLS iterations per control period (warm-started)
   double ik_damping = 1e-3;    ///< DLS damping lambda^2
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
+  double servo_kd = 100;       ///< N m s/rad, D term of the leg servos on the velocity error
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
 };
 
