@@ -177,7 +177,7 @@ TEST(MujocoModel, ContractElementsAndParameters) {
   const sim::MujocoIndex& x = mm.index;
   const robot::Model urdf = robot::load_urdf(data("hrp2class.urdf").string());
   EXPECT_EQ(m->opt.timestep, 0.001);
-  EXPECT_EQ(m->opt.integrator, mjINT_EULER);
+  EXPECT_EQ(m->opt.integrator, mjINT_IMPLICIT);
   EXPECT_EQ(m->geom_type[x.floor_geom], mjGEOM_PLANE);
   EXPECT_EQ(m->body_rootid[x.root_body], x.root_body);
   EXPECT_EQ(std::string(mj_id2name(m, mjOBJ_BODY, x.root_body)), urdf.links[urdf.root].name);
@@ -190,6 +190,7 @@ TEST(MujocoModel, ContractElementsAndParameters) {
     const sim::MjcfOptions defaults;
     EXPECT_EQ(m->actuator_gainprm[a.actuator * mjNGAIN], defaults.kp) << j.name;
     EXPECT_EQ(m->actuator_biasprm[a.actuator * mjNBIAS + 1], -defaults.kp) << j.name;
+    EXPECT_EQ(m->actuator_biasprm[a.actuator * mjNBIAS + 2], -defaults.kv) << j.name;
     EXPECT_EQ(m->dof_damping[a.qvel], defaults.damping) << j.name;
     EXPECT_EQ(m->dof_armature[a.qvel], defaults.armature) << j.name;
     ASSERT_TRUE(j.lower && j.upper && j.effort) << j.name;

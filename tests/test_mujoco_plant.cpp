@@ -69,13 +69,14 @@ TEST(MujocoPlant, StandsWithConsistentSensors) {
   EXPECT_LT(s.fext, 15.0) << "N: settling transients only";
 }
 
-// The closed loop on the multibody robot takes its first steps (a full recovered walk is
-// not reached yet: see README); two runs are byte-identical.
-TEST(MujocoPlant, WalksTheFirstStepsDeterministically) {
+// The closed loop on the multibody robot walks a 6-step walk to the end without falling,
+// the estimated COG on the plan within 2.5 cm RMS and 5 cm at most, the measured ZMP inside
+// the support polygon in 98 % of the ticks (README states what this is against the targets);
+// two runs are byte-identical.
+TEST(MujocoPlant, WalksDeterministically) {
   const robot::Robot robot = test::default_robot();
   const plan::Footsteps walk = test::walk(6);
   sim::SimConfig cfg;
-  cfg.strategy = sim::Strategy::Feedback;
   sim::ClosedLoop loop(walk, robot, cfg);
   auto once = [&](std::vector<double>& trace) {
     sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
@@ -85,8 +86,12 @@ TEST(MujocoPlant, WalksTheFirstStepsDeterministically) {
   const sim::SimResult r1 = once(a), r2 = once(b);
   EXPECT_EQ(a, b);
   EXPECT_EQ(r1.plant, "mujoco");
-  const double first_ss_end = test::ss_start(walk, 2);  // the first step has landed by then
-  EXPECT_GT(double(r1.ticks) * cfg.dt, first_ss_end) << "fell before the first step landed: " << r1.fall_reason;
+  std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
+              int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
+  EXPECT_TRUE(r1.recovered) << r1.fall_reason << " at " << r1.fall_time.value_or(-1);
+  EXPECT_LT(r1.com_tracking_rms, 0.025);
+  EXPECT_LT(r1.com_tracking_max, 0.05);
+  EXPECT_GT(r1.zmp_inside_support_fraction, 0.98);
 }
 
 TEST(MujocoPlantCli, ModelErrorsExit2) {

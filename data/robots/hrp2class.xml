@@ -22,16 +22,19 @@
     torque about the site that the parent body exerts on the sensor body's subtree; the ground reaction
     on the foot, gaitkit's F/T wrench, is minus that rotated to the world: sim::ft_wrench);
     imu_acc (accelerometer, reads +g up at rest), imu_gyro, imu_quat (framequat of the imu site).
-  - actuators: one position actuator per moving non-mimic URDF joint, named as the joint,
-    kp 30000 N m/rad, ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited);
-    joints: damping 10 N m s/rad, armature 0.1 kg m^2, range = URDF limits.
-    Why: a stiff position servo (HRP-2's are), its D term on the velocity error is the controller's
-    (sim::MujocoPlant leads the target: u = q_ref + kd (q'_ref - q') / kp): MuJoCo's joint damping resists
-    every motion, and at 300 N m s/rad a swing leg at 3 rad/s needed more than its 300 N m effort and
-    never reached its step; the damping here is the gear's friction, integrated implicitly by Euler; the
-    armature (rotor inertia) keeps kp dt^2 / (I + armature) <= 0.3 on the lightest links.
+  - actuators: one PD servo per moving non-mimic URDF joint, named as the joint (general actuator,
+    force kp (u - q) - kv q', affine bias): kp 30000 N m/rad, kv 400 N m s/rad,
+    ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited); joints: damping 10 N m s/rad,
+    armature 0.1 kg m^2, range = URDF limits.
+    Why: a stiff position servo (HRP-2's are) whose D term acts on the velocity error: the controller
+    (sim::MujocoPlant) leads the target, u = q_ref + (kv + damping) q'_ref / kp, so the damping does not
+    resist the commanded motion (as joint damping, 300 N m s/rad took a swing leg's whole 300 N m effort
+    at 3 rad/s and it never reached its step); kv damps the body rocking on the stance ankle (with
+    kv = 100 the measured ZMP swung +-0.13 m in every single support); the implicit integrator takes kv
+    and the damping (the gear's friction) implicitly, so they are stable at 1 ms on the lightest links;
+    the armature (rotor inertia) keeps kp dt^2 / (I + armature) <= 0.3 there.
     Mimic joints follow their master by an equality constraint.
-  - option: timestep 0.001 s, integrator Euler, cone pyramidal, gravity 0 0 -9.81.
+  - option: timestep 0.001 s, integrator implicit, cone pyramidal, gravity 0 0 -9.81.
   - contacts (every geom): condim 3, friction 1 0.005 0.0001 (sliding, torsional, rolling),
     solref 0.02 1, solimp 0.9 0.95 0.001 (MuJoCo's defaults); box-plane: 4 points per sole.
   - floor: plane 'floor' on z = 0.
@@ -40,7 +43,7 @@
 -->
 <mujoco model="hrp2class">
   <compiler angle="radian" inertiafromgeom="false" fusestatic="false" />
-  <option timestep="0.001" gravity="0 0 -9.81" integrator="Euler" cone="pyramidal" />
+  <option timestep="0.001" gravity="0 0 -9.81" integrator="implicit" cone="pyramidal" />
   <size njmax="1000" nconmax="200" />
   <custom>
     <text name="gaitkit_command" data="gait-robot describe hrp2class.urdf --posture hrp2class-walk-posture.json --foot r_foot --foot l_foot --ft r_foot_ft_sensor --ft l_foot_ft_sensor --step-cycle 0.8 --mjcf hrp2class.xml" />
@@ -203,36 +206,36 @@
     </body>
   </worldbody>
   <actuator>
-    <position name="chest_yaw" joint="chest_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-100 100" />
-    <position name="chest_pitch" joint="chest_pitch" kp="30000" ctrllimited="true" ctrlrange="-0.09 1.05" forcelimited="true" forcerange="-200 200" />
-    <position name="neck_yaw" joint="neck_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-20 20" />
-    <position name="head_pitch" joint="head_pitch" kp="30000" ctrllimited="true" ctrlrange="-0.52 0.78" forcelimited="true" forcerange="-20 20" />
-    <position name="r_shoulder_pitch" joint="r_shoulder_pitch" kp="30000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
-    <position name="r_shoulder_roll" joint="r_shoulder_roll" kp="30000" ctrllimited="true" ctrlrange="-1.66 0.17" forcelimited="true" forcerange="-60 60" />
-    <position name="r_shoulder_yaw" joint="r_shoulder_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
-    <position name="r_elbow" joint="r_elbow" kp="30000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
-    <position name="r_wrist_yaw" joint="r_wrist_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="r_wrist_pitch" joint="r_wrist_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="r_gripper" joint="r_gripper" kp="30000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
-    <position name="l_shoulder_pitch" joint="l_shoulder_pitch" kp="30000" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
-    <position name="l_shoulder_roll" joint="l_shoulder_roll" kp="30000" ctrllimited="true" ctrlrange="-0.17 1.66" forcelimited="true" forcerange="-60 60" />
-    <position name="l_shoulder_yaw" joint="l_shoulder_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
-    <position name="l_elbow" joint="l_elbow" kp="30000" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
-    <position name="l_wrist_yaw" joint="l_wrist_yaw" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="l_wrist_pitch" joint="l_wrist_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
-    <position name="l_gripper" joint="l_gripper" kp="30000" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
-    <position name="r_hip_yaw" joint="r_hip_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
-    <position name="r_hip_roll" joint="r_hip_roll" kp="30000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
-    <position name="r_hip_pitch" joint="r_hip_pitch" kp="30000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="r_knee" joint="r_knee" kp="30000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
-    <position name="r_ankle_pitch" joint="r_ankle_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="r_ankle_roll" joint="r_ankle_roll" kp="30000" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_yaw" joint="l_hip_yaw" kp="30000" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_roll" joint="l_hip_roll" kp="30000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
-    <position name="l_hip_pitch" joint="l_hip_pitch" kp="30000" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="l_knee" joint="l_knee" kp="30000" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
-    <position name="l_ankle_pitch" joint="l_ankle_pitch" kp="30000" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
-    <position name="l_ankle_roll" joint="l_ankle_roll" kp="30000" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
+    <general name="chest_yaw" joint="chest_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-100 100" />
+    <general name="chest_pitch" joint="chest_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.09 1.05" forcelimited="true" forcerange="-200 200" />
+    <general name="neck_yaw" joint="neck_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-20 20" />
+    <general name="head_pitch" joint="head_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.52 0.78" forcelimited="true" forcerange="-20 20" />
+    <general name="r_shoulder_pitch" joint="r_shoulder_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
+    <general name="r_shoulder_roll" joint="r_shoulder_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.66 0.17" forcelimited="true" forcerange="-60 60" />
+    <general name="r_shoulder_yaw" joint="r_shoulder_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
+    <general name="r_elbow" joint="r_elbow" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
+    <general name="r_wrist_yaw" joint="r_wrist_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <general name="r_wrist_pitch" joint="r_wrist_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <general name="r_gripper" joint="r_gripper" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
+    <general name="l_shoulder_pitch" joint="l_shoulder_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-3.14 1.05" forcelimited="true" forcerange="-60 60" />
+    <general name="l_shoulder_roll" joint="l_shoulder_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.17 1.66" forcelimited="true" forcerange="-60 60" />
+    <general name="l_shoulder_yaw" joint="l_shoulder_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-40 40" />
+    <general name="l_elbow" joint="l_elbow" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-2.4 0" forcelimited="true" forcerange="-40 40" />
+    <general name="l_wrist_yaw" joint="l_wrist_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <general name="l_wrist_pitch" joint="l_wrist_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.6 1.6" forcelimited="true" forcerange="-20 20" />
+    <general name="l_gripper" joint="l_gripper" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.5 0.5" forcelimited="true" forcerange="-10 10" />
+    <general name="r_hip_yaw" joint="r_hip_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
+    <general name="r_hip_roll" joint="r_hip_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
+    <general name="r_hip_pitch" joint="r_hip_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
+    <general name="r_knee" joint="r_knee" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
+    <general name="r_ankle_pitch" joint="r_ankle_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
+    <general name="r_ankle_roll" joint="r_ankle_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.6 0.35" forcelimited="true" forcerange="-200 200" />
+    <general name="l_hip_yaw" joint="l_hip_yaw" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.78 0.78" forcelimited="true" forcerange="-200 200" />
+    <general name="l_hip_roll" joint="l_hip_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
+    <general name="l_hip_pitch" joint="l_hip_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-2.2 0.7" forcelimited="true" forcerange="-300 300" />
+    <general name="l_knee" joint="l_knee" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="0 2.6" forcelimited="true" forcerange="-300 300" />
+    <general name="l_ankle_pitch" joint="l_ankle_pitch" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-1.3 0.7" forcelimited="true" forcerange="-300 300" />
+    <general name="l_ankle_roll" joint="l_ankle_roll" gainprm="30000" biasprm="0 -30000 -400" biastype="affine" ctrllimited="true" ctrlrange="-0.35 0.6" forcelimited="true" forcerange="-200 200" />
   </actuator>
   <sensor>
     <force name="rf_force" site="rf_sensor" />

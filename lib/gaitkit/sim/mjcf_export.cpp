@@ -291,16 +291,19 @@ std::string header_comment(const robot::Model& model, const robot::Robot& robot,
     << "    torque about the site that the parent body exerts on the sensor body's subtree; the ground reaction\n"
     << "    on the foot, gaitkit's F/T wrench, is minus that rotated to the world: sim::ft_wrench);\n"
     << "    imu_acc (accelerometer, reads +g up at rest), imu_gyro, imu_quat (framequat of the imu site).\n"
-    << "  - actuators: one position actuator per moving non-mimic URDF joint, named as the joint,\n"
-    << "    kp " << opt.kp << " N m/rad, ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited);\n"
-    << "    joints: damping " << opt.damping << " N m s/rad, armature " << opt.armature << " kg m^2, range = URDF limits.\n"
-    << "    Why: a stiff position servo (HRP-2's are), its D term on the velocity error is the controller's\n"
-    << "    (sim::MujocoPlant leads the target: u = q_ref + kd (q'_ref - q') / kp): MuJoCo's joint damping resists\n"
-    << "    every motion, and at 300 N m s/rad a swing leg at 3 rad/s needed more than its 300 N m effort and\n"
-    << "    never reached its step; the damping here is the gear's friction, integrated implicitly by Euler; the\n"
-    << "    armature (rotor inertia) keeps kp dt^2 / (I + armature) <= 0.3 on the lightest links.\n"
+    << "  - actuators: one PD servo per moving non-mimic URDF joint, named as the joint (general actuator,\n"
+    << "    force kp (u - q) - kv q', affine bias): kp " << opt.kp << " N m/rad, kv " << opt.kv << " N m s/rad,\n"
+    << "    ctrlrange = URDF limits, forcerange = +-URDF effort (forcelimited); joints: damping " << opt.damping << " N m s/rad,\n"
+    << "    armature " << opt.armature << " kg m^2, range = URDF limits.\n"
+    << "    Why: a stiff position servo (HRP-2's are) whose D term acts on the velocity error: the controller\n"
+    << "    (sim::MujocoPlant) leads the target, u = q_ref + (kv + damping) q'_ref / kp, so the damping does not\n"
+    << "    resist the commanded motion (as joint damping, 300 N m s/rad took a swing leg's whole 300 N m effort\n"
+    << "    at 3 rad/s and it never reached its step); kv damps the body rocking on the stance ankle (with\n"
+    << "    kv = 100 the measured ZMP swung +-0.13 m in every single support); the implicit integrator takes kv\n"
+    << "    and the damping (the gear's friction) implicitly, so they are stable at 1 ms on the lightest links;\n"
+    << "    the armature (rotor inertia) keeps kp dt^2 / (I + armature) <= 0.3 there.\n"
     << "    Mimic joints follow their master by an equality constraint.\n"
-    << "  - option: timestep " << opt.timestep << " s, integrator Euler, cone pyramidal, gravity 0 0 -" << robot.gravity
+    << "  - option: timestep " << opt.timestep << " s, integrator implicit, cone pyramidal, gravity 0 0 -" << robot.gravity
     << ".\n"
     << "  - contacts (every geom): condim 3, friction " << kFriction << " (sliding, torsional, rolling),\n"
     << "    solref " << kSolref << ", solimp " << kSolimp << " (MuJoCo's defaults); box-plane: 4 points per sole.\n"
@@ -316,7 +319,7 @@ void preamble(TiXmlElement* mj, const robot::Robot& robot, const MjcfOptions& op
   add(mj, "option",
       {{"timestep", format_number(opt.timestep)},
        {"gravity", "0 0 " + format_number(-robot.gravity)},
-       {"integrator", "Euler"},
+       {"integrator", "implicit"},
        {"cone", "pyramidal"}});
   add(mj, "size", {{"njmax", "1000"}, {"nconmax", "200"}});
   add(add(mj, "custom"), "text",
@@ -351,7 +354,14 @@ std::vector<double> actuators(TiXmlElement* mj, const Writer& w) {
            {"polycoef", format_number(uj.mimic->offset) + " " + format_number(uj.mimic->multiplier) + " 0 0 0"}});
       continue;
     }
-    TiXmlElement* a = add(list, "position", {{"name", name}, {"joint", name}, {"kp", format_number(w.opt.kp)}});
+    // a PD servo: force = kp (u - q) - kv q' (MuJoCo's general actuator, affine bias); the
+    // integrator takes its velocity term implicitly
+    TiXmlElement* a = add(list, "general",
+                          {{"name", name},
+                           {"joint", name},
+                           {"gainprm", format_number(w.opt.kp)},
+                           {"biasprm", "0 " + format_number(-w.opt.kp) + " " + format_number(-w.opt.kv)},
+                           {"biastype", "affine"}});
     a->SetAttribute("ctrllimited", m->jnt_limited[j] ? "true" : "false");
     if (m->jnt_limited[j]) a->SetAttribute("ctrlrange", nums(m->jnt_range + 2 * j, 2));
     a->SetAttribute("forcelimited", uj.effort ? "true" : "false");

@@ -33,12 +33,12 @@
 //                 body's subtree; sim::ft_wrench gives gaitkit's), imu_acc (accelerometer),
 //                 imu_gyro (gyro), imu_quat (framequat of the imu site).
 //   floor         plane geom on z = 0.
-//   actuators     one position actuator per moving, non-mimic URDF joint, named as the
-//                 joint: kp, ctrlrange = the URDF limits, forcerange = +-effort
+//   actuators     one PD servo (general actuator, force kp (u - q) - kv q') per moving,
+//                 non-mimic URDF joint, named as the joint: kp, kv, ctrlrange = the URDF limits, forcerange = +-effort
 //                 (forcelimited) when the URDF gives an effort. Mimic joints follow their
 //                 master through an equality constraint.
 //   joints        damping and armature on every hinge/slide joint; ranges = URDF limits.
-//   option        timestep, Euler integrator (joint damping integrated implicitly),
+//   option        timestep, implicit integrator (servo kv and joint damping implicit),
 //                 pyramidal friction cones, gravity -robot.gravity z.
 //   contacts      condim 3, friction (sliding) 1, torsional 0.005, rolling 0.0001,
 //                 solref 0.02 1, solimp 0.9 0.95 0.001 (MuJoCo's defaults).
@@ -58,6 +58,7 @@ struct MjcfOptions {
   /// How the model was made, recorded in the file (the command line).
   std::string command;
   double kp = 30000;           ///< position gain, N m/rad (N/m), every actuator
+  double kv = 400;             ///< servo velocity gain, N m s/rad, every actuator
   double damping = 10;         ///< joint damping (gear friction), N m s/rad, every hinge/slide joint
   double armature = 0.1;       ///< kg m^2, every hinge/slide joint
   double sole_thickness = 0.02;  ///< m
