@@ -58,13 +58,6 @@ struct MujocoPlant::Impl {
   std::vector<Servo> servo;         ///< every actuator
   // the reference COG (the LIPM under the commanded ZMP)
   std::array<double, 2> xr{}, vr{};
-  std::array<double, 2> zmp_offset{}, p_used{};  ///< multibody ZMP offset estimate; the ZMP the reference used
-  // the multibody ZMP of the commanded motion (inverse dynamics of the IK solutions)
-  MjModelPtr inv_model;  ///< the model without contacts
-  MjDataPtr inv;
-  std::vector<mjtNum> q_hist[3];  ///< the last three IK solutions (newest first)
-  int n_hist = 0;
-  std::array<double, 2> mb_offset{};  ///< multibody ZMP - LIPM ZMP of the commanded motion
   lipm::ExactStep step;
   // swing state per side
   struct Swing {
@@ -104,10 +97,7 @@ struct MujocoPlant::Impl {
                        " s differs from the control period " + std::to_string(dt) + " s");
     d = mm.make_data();
     ik = mm.make_data();
-    inv_model.reset(mj_copyModel(nullptr, M));
-    inv_model->opt.disableflags |= mjDSBL_CONTACT;
-    inv.reset(mj_makeData(inv_model.get()));
-    for (auto& q : q_hist) q.assign(std::size_t(M->nq), 0.0);
+
     est = mm.make_data();
     for (int sd = 0; sd < 2; ++sd) {
       foot_site[sd] = mj_name2id(M, mjOBJ_SITE, kFootSite[sd]);
@@ -224,40 +214,6 @@ struct MujocoPlant::Impl {
     }
   }
 
-  // The ZMP offset of the commanded whole-body motion: inverse dynamics (no contacts) of the
-  // IK solutions at the previous tick, with velocity and acceleration by differences, gives
-  // the ground wrench the motion needs; its ZMP minus the LIPM ZMP of its COM (x - z x''/(g + z''))
-  // is what the swing leg and the body's rotation add to the point mass.
-  void multibody_offset(double z_ground) {
-    const mjModel* M = inv_model.get();
-    mjData* V = inv.get();
-    const int nv = M->nv;
-    std::vector<mjtNum> v1(static_cast<std::size_t>(nv)), v0(static_cast<std::size_t>(nv));
-    mj_differentiatePos(M, v1.data(), dt, q_hist[1].data(), q_hist[0].data());
-    mj_differentiatePos(M, v0.data(), dt, q_hist[2].data(), q_hist[1].data());
-    for (int i = 0; i < M->nq; ++i) V->qpos[i] = q_hist[1][std::size_t(i)];
-    for (int i = 0; i < nv; ++i) {
-      V->qvel[i] = 0.5 * (v0[std::size_t(i)] + v1[std::size_t(i)]);
-      V->qacc[i] = (v1[std::size_t(i)] - v0[std::size_t(i)]) / dt;
-    }
-    mj_inverse(M, V);
-    const int rb = mm.index.root_body, rv = mm.index.root_qvel;
-    const Eigen::Vector3d f(V->qfrc_inverse[rv], V->qfrc_inverse[rv + 1], V->qfrc_inverse[rv + 2]);
-    const Eigen::Vector3d n = mat3(V->xmat + 9 * rb) *
-                              Eigen::Vector3d(V->qfrc_inverse[rv + 3], V->qfrc_inverse[rv + 4], V->qfrc_inverse[rv + 5]);
-    if (!(f.z() > 0.5 * robot.mass * 9.81)) return;  // a motion the ground cannot carry: keep the last offset
-    const Eigen::Vector3d r = vec3(V->xpos + 3 * rb) - Eigen::Vector3d(0, 0, z_ground);
-    const double px = r.x() - (n.y() + r.z() * f.x()) / f.z() , py = r.y() + (n.x() - r.z() * f.y()) / f.z();
-    // the LIPM ZMP of the same motion: the COM and its acceleration (f = m (c'' + g))
-    mj_comPos(M, V);
-    const Eigen::Vector3d c = vec3(V->subtree_com + 3 * rb) - Eigen::Vector3d(0, 0, z_ground);
-    const double mass = M->body_subtreemass[rb];
-    const Eigen::Vector3d acc = f / mass + vec3(M->opt.gravity);  // the COM's acceleration
-    const double lx = c.x() - c.z() * acc.x() / (acc.z() - M->opt.gravity[2]);
-    const double ly = c.y() - c.z() * acc.y() / (acc.z() - M->opt.gravity[2]);
-    mb_offset = {px - lx, py - ly};
-  }
-
   // The COG estimate: forward kinematics from the encoders and the IMU orientation, relative
   // to the first foot in contact, which stands where the walk put it.
   std::array<double, 2> estimate_com(double t) {
@@ -324,10 +280,7 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   mj_forward(M, s.d.get());
   s.latch_sensors();
   s.other_contacts = 0;
-  for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v, s.p_used[a] = p0.axis[a].p;
-  s.zmp_offset = {};
-  s.mb_offset = {};
-  s.n_hist = 0;
+  for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
   s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
   s.anchor = 0;  // the right foot, where the walk puts it
   s.anchor_pos = foot[0];
@@ -375,25 +328,9 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   const plan::Segment& seg = s.segment_at(t);
   const double w = seg.spec.omega;
   if (s.step.omega() != w) s.step = lipm::ExactStep(w, s.dt);
-  // The multibody ZMP offset: the measured ZMP of the last step (what acted) against the ZMP
-  // its reference assumed is what the swing leg, the upper body and the servos add to a point
-  // mass; low-passed, it is taken off the command the reference follows, so that the robot's
-  // ZMP, not the model's, realises the command.
-  Eigen::Vector2d pm;
-  const std::size_t si = s.plan->segment_at(std::min(t, s.plan->t_end()));
-  const auto on = feet_by_side(*s.walk, feet_in_contact(s.plan->segments()[si], si, s.walk->steps.size()));
-  if (s.opt.zmp_offset_cutoff > 0 && (on[0] || on[1]) &&
-      measured_zmp(readings_.right, ft_sensor_position(M, D, s.mm.index, robot::Side::Right), readings_.left,
-                   ft_sensor_position(M, D, s.mm.index, robot::Side::Left), seg.spec.zmp_start.z(), pm,
-                   {on[0] != nullptr, on[1] != nullptr})) {
-    const double g = 1 - std::exp(-s.opt.zmp_offset_cutoff * s.dt);
-    for (int a = 0; a < 2; ++a) s.zmp_offset[a] += g * ((pm(a) - s.p_used[a]) - s.zmp_offset[a]);
-  }
   for (int a = 0; a < 2; ++a) {
     lipm::Poly zp;
     if (cmd.held) zp.c[0] = cmd.p[a]; else zp = cmd.over_period[a];
-    zp.c[0] -= s.zmp_offset[a] + s.mb_offset[a];
-    s.p_used[a] = zp.c[0];
     const lipm::AxisState e = s.step(zp, s.xr[a], s.vr[a]);
     s.xr[a] = e.x, s.vr[a] = e.v;
   }
@@ -408,10 +345,6 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
   s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations);
   s.command_joints(true);
-  std::swap(s.q_hist[2], s.q_hist[1]);
-  std::swap(s.q_hist[1], s.q_hist[0]);
-  for (int i = 0; i < M->nq; ++i) s.q_hist[0][std::size_t(i)] = s.ik->qpos[i];
-  if (++s.n_hist >= 3 && s.opt.multibody_compensation) s.multibody_offset(seg.spec.zmp_start.z());
 
   // the push on the root body, at the push height
   const int rb = s.mm.index.root_body;

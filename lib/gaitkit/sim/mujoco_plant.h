@@ -39,13 +39,11 @@ namespace gaitkit::sim {
 
 struct MujocoPlantOptions {
   double swing_height = 0.05;  ///< m, apex of the swing arch
-  double swing_fraction = 0.85;  ///< the swing foot lands at this fraction of the single support
+  double swing_fraction = 1.0;  ///< the swing foot lands at this fraction of the single support
   int ik_iterations = 2;       ///< DLS iterations per control period (warm-started)
   double ik_damping = 1e-3;    ///< DLS damping lambda^2
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
   double servo_kd = 0;         ///< N m s/rad, extra D on the velocity error (explicit; the model's kv is implicit)
-  double zmp_offset_cutoff = 0;   ///< rad/s, low-pass of the multibody ZMP offset; 0: not compensated
-  bool multibody_compensation = false;  ///< the reference follows the command minus the multibody ZMP offset
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
 };
 
