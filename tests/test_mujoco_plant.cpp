@@ -113,3 +113,51 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
 }
+
+// A sweep finishes copies of one undisturbed start (Plant::clone, ClosedLoop::rebind): on the
+// multibody plant a copy taken before the push runs exactly as the run it was copied from.
+TEST(MujocoPlant, CopyAtTheStartOfAPushRunsAsTheOriginal) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  sim::SimConfig cfg;
+  const double onset = test::ss_start(walk, 2) + 0.2;
+  const sim::SimPush push = sim::SimPush::with_impulse(8.0, onset, 0.1, 0.0, sim::Profile::Rectangle);
+  sim::ClosedLoop loop(walk, robot, cfg);
+  sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
+  loop.start(plant);
+  loop.run_undisturbed_to(plant, std::size_t(std::llround(onset / cfg.dt)) - 5);
+  sim::ClosedLoop copy_loop = loop;
+  const std::unique_ptr<sim::Plant> copy = plant.clone();
+  copy_loop.rebind(*copy);
+  std::vector<double> a, b;
+  const sim::SimResult r1 = loop.finish(plant, push, [&](const sim::Tick& t) { a.push_back(t.x[0] + t.x[1] + t.p[0]); });
+  const sim::SimResult r2 = copy_loop.finish(*copy, push, [&](const sim::Tick& t) { b.push_back(t.x[0] + t.x[1] + t.p[0]); });
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(r1.recovered, r2.recovered);
+  EXPECT_EQ(r1.peak_zmp_deviation, r2.peak_zmp_deviation);
+  EXPECT_GT(a.size(), 1000u);
+}
+
+// gait-sim sweep --plant mujoco: the same map with 1 and 2 threads, the unpushed cell
+// recovered; the fingerprint names the model (a part of a LIPM sweep does not merge with it).
+TEST(MujocoPlantCli, SweepIsDeterministicAcrossThreads) {
+  test::TempDir tmp;
+  const std::string base = test::tool("gait-sim").string() + " sweep " +
+                           (test::source_dir() / "data/plans/straight.json").string() + " --robot " +
+                           (test::source_dir() / "data/robots/robot.json").string() + " --plant mujoco --model " +
+                           model_path() + " --impulse 0,10 --onset 0.2 --strategy feedback -q";
+  const auto one = test::run(base + " --threads 1 -o " + (tmp / "m1.csv").string());
+  const auto two = test::run(base + " --threads 2 -o " + (tmp / "m2.csv").string());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const std::string m1 = test::read_file(tmp / "m1.csv");
+  EXPECT_EQ(m1, test::read_file(tmp / "m2.csv"));
+  std::vector<std::string> rows;
+  for (std::size_t a = 0, b; a < m1.size(); a = b + 1) rows.push_back(m1.substr(a, (b = m1.find('\n', a)) - a));
+  ASSERT_EQ(rows.size(), 3u) << m1;
+  EXPECT_EQ(rows[1].rfind("0,0.2,0,", 0), 0u) << rows[1];
+  EXPECT_NE(rows[1].find(",feedback,1,"), std::string::npos) << rows[1];
+  const auto no_model = test::run(base.substr(0, base.find(" --model")) + " -o " + (tmp / "m3.csv").string());
+  EXPECT_EQ(no_model.exit_code, 2);
+  EXPECT_EQ(no_model.err, "gait-sim: --plant mujoco: give the robot's model with --model\n");
+}

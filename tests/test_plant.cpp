@@ -127,6 +127,7 @@ class BiasedEstimatePlant final : public sim::Plant {
   void advance(const sim::ZmpCommand& c, const Eigen::Vector3d& push) override { inner_.advance(c, push); }
   const sim::GroundTruth& truth() const override { return inner_.truth(); }
   const char* name() const override { return "biased"; }
+  std::unique_ptr<sim::Plant> clone() const override { return std::make_unique<BiasedEstimatePlant>(*this); }
 
  private:
   sim::LipmPlant& inner_;

@@ -19,8 +19,7 @@
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/feasibility.h"
-#include "gaitkit/sim/lipm_plant.h"
-#include "gaitkit/sim/mujoco_plant.h"
+#include "gaitkit/sim/plant_choice.h"
 #include "gaitkit/sim/sweep.h"
 #include "gaitkit/sim/sweep_part.h"
 
@@ -47,6 +46,7 @@ struct Common {
   double max_dev = 0.25;
   int window = 3;
   std::uint64_t seed = 1;
+  sim::PlantChoice plant;
 
   void add(CLI::App* app, bool strategy_list) {
     using io::cli::non_negative, io::cli::positive;
@@ -72,6 +72,10 @@ struct Common {
     app->add_option("--force-delay", force_delay, "F/T delay, s")->check(non_negative());
     app->add_option("--imu-delay", imu_delay, "IMU delay, s")->check(non_negative());
     app->add_option("--seed", seed, "noise seed")->check(io::cli::integer_at_least(0));
+    app->add_option("--plant", plant.name, "what the controller runs on: lipm (the LIPM it assumes) or mujoco (the multibody model)")
+        ->check(CLI::IsMember({"lipm", "mujoco"}))
+        ->capture_default_str();
+    app->add_option("--model", plant.model, "MuJoCo model of the robot (gait-robot describe --mjcf), with --plant mujoco");
   }
   sim::SimConfig config() const {
     sim::SimConfig c;
@@ -94,16 +98,12 @@ struct Common {
 // gait-sim run: one walk, an optional push -> log CSV + sidecar, summary.
 struct RunCommand {
   Common c;
-  std::string push_file, log_out, summary_out, plant = "lipm", model;
+  std::string push_file, log_out, summary_out;
   std::optional<double> max_step;
   bool strict = false;
 
   void add(CLI::App* app) {
     c.add(app, false);
-    app->add_option("--plant", plant, "what the controller runs on: lipm (the LIPM it assumes) or mujoco (the multibody model)")
-        ->check(CLI::IsMember({"lipm", "mujoco"}))
-        ->capture_default_str();
-    app->add_option("--model", model, "MuJoCo model of the robot (gait-robot describe --mjcf), with --plant mujoco");
     app->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
     app->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
     app->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
@@ -115,7 +115,7 @@ struct RunCommand {
   int operator()() {
     if (summary_out.empty()) summary_out = io::is_stdout_path(log_out) ? "" : "-";
     io::check_outputs({{"-o", log_out}, {"--summary", summary_out}},
-                      {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}, {"--model", model}});
+                      {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}, {"--model", c.plant.model}});
     const plan::FootstepsDocument doc = plan::load_footsteps_document(c.walk);
     const plan::Footsteps& walk = doc.walk;
     const robot::Robot robot = robot::load_robot(c.robot);
@@ -136,18 +136,10 @@ struct RunCommand {
       log = std::make_unique<io::OutputFile>(log_out);
       csv = std::make_unique<io::CsvWriter>(*log, sim::log_header());
     }
-    if ((plant == "mujoco") != !model.empty())
-      throw InputError(plant == "mujoco" ? "--plant mujoco: give the robot's model with --model"
-                                         : "--model: only with --plant mujoco");
+    sim::check_plant_choice(c.plant);
     sim::ClosedLoop loop(walk, robot, cfg);
-    std::unique_ptr<sim::Plant> body;
-    if (plant == "mujoco") {
-      sim::MujocoPlantOptions mo;
-      if (push) mo.push_height = push->height;
-      body = std::make_unique<sim::MujocoPlant>(robot, model, walk, cfg.dt, cfg.sensors, mo);
-    } else {
-      body = std::make_unique<sim::LipmPlant>(robot, cfg.dt, cfg.sensors);
-    }
+    const std::unique_ptr<sim::Plant> body =
+        sim::make_plant(c.plant, robot, walk, cfg.dt, cfg.sensors, push ? push->height : 0.0);
     const sim::SimResult res =
         loop.run(*body, push, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
     if (!res.modified_steps.empty()) {  // the steps the reactive stepping moved (its ZMP is the plant's, saturated)
@@ -160,7 +152,9 @@ struct RunCommand {
     std::unique_ptr<io::OutputFile> meta, summary;
     if (log && !log->is_stdout()) {
       meta = std::make_unique<io::OutputFile>(log_out + ".meta.json");
-      meta->write(sim::log_meta_json(walk, robot, push, cfg, res, doc.extra).dump(2) + "\n");
+      io::Json m = sim::log_meta_json(walk, robot, push, cfg, res, doc.extra);
+      m["plant"] = sim::plant_identity(c.plant);  // the MuJoCo model file and its hash
+      meta->write(m.dump(2) + "\n");
     }
     if (!summary_out.empty()) {
       summary = std::make_unique<io::OutputFile>(summary_out);
@@ -251,7 +245,8 @@ struct SweepCommand {
     const std::size_t total = sim::sweep_size(axes);
     const bool sharded = !shard_text.empty();
     const sim::Shard shard = sharded ? io::for_flag("--shard", [&] { return sim::parse_shard(shard_text); }) : sim::Shard{};
-    const std::string fingerprint = sim::sweep_fingerprint(walk, robot, axes, base);
+    sim::check_plant_choice(c.plant);
+    const std::string fingerprint = sim::sweep_fingerprint(walk, robot, axes, base, sim::plant_identity(c.plant));
     const std::string state_path = map_out + ".resume";
     if (resume && map_out == "-") throw InputError("--resume: needs -o FILE (the resume state is FILE.resume)");
     std::vector<sim::SweepCell> cells;  // done, by index
@@ -271,6 +266,7 @@ struct SweepCommand {
     io::InterruptScope interrupt;
     sim::SweepOptions opt;
     opt.threads = threads;
+    opt.plant = c.plant;
     opt.early_stop = !full_length;
     opt.interrupt = &io::InterruptScope::flag();
     if (!quiet) opt.progress = [&](std::size_t done) { progress.update(done); };

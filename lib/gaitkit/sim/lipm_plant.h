@@ -26,6 +26,7 @@ class LipmPlant final : public Plant {
   void advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) override;
   const GroundTruth& truth() const override { return truth_; }
   const char* name() const override { return "lipm"; }
+  std::unique_ptr<Plant> clone() const override { return std::make_unique<LipmPlant>(*this); }
 
  private:
   void update_support(std::size_t segment);

@@ -34,12 +34,30 @@ Eigen::Matrix3d yaw_matrix(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Ve
 // Smooth 0 -> 1 with zero velocity at both ends (cycloid profile).
 double blend(double u) { return u - std::sin(2 * kPi * u) / (2 * kPi); }
 
+// An mjData that copies with its state (mj_copyData), for the plant's copies.
+class OwnedData {
+ public:
+  OwnedData(const mjModel* m, MjDataPtr d) : m_(m), d_(std::move(d)) {}
+  OwnedData(const OwnedData& o) : m_(o.m_), d_(mj_makeData(o.m_)) {
+    if (!d_) throw std::runtime_error("MuJoCo: cannot allocate mjData");
+    mj_copyData(d_.get(), m_, o.d_.get());
+  }
+  OwnedData& operator=(const OwnedData&) = delete;
+  mjData* get() const { return d_.get(); }
+  mjData* operator->() const { return d_.get(); }
+
+ private:
+  const mjModel* m_;
+  MjDataPtr d_;
+};
+
 }  // namespace
 
 struct MujocoPlant::Impl {
   const robot::Robot& robot;
-  MujocoModel mm;
-  MjDataPtr d, ik, est;
+  std::shared_ptr<const MujocoModel> model_holder;  ///< shared by the copies
+  const MujocoModel& mm;
+  OwnedData d, ik, est;
   double dt;
   SensorSetup setup;
   SensorNoise noise;
@@ -64,6 +82,8 @@ struct MujocoPlant::Impl {
     int target = -1;  ///< step being swung to, -1 in contact
     Eigen::Vector3d from = Eigen::Vector3d::Zero(), cmd = Eigen::Vector3d::Zero();
     double from_yaw = 0, cmd_yaw = 0, t0 = 0;
+    Eigen::Vector3d goal = Eigen::Vector3d::Zero();  ///< the target step's position when last seen
+    double goal_yaw = 0;
     bool restart = false;
   };
   std::array<Swing, 2> swing;
@@ -90,15 +110,20 @@ struct MujocoPlant::Impl {
   }
 
   Impl(const robot::Robot& r, MujocoModel m, double dt_, const SensorSetup& s, const MujocoPlantOptions& o)
-      : robot(r), mm(std::move(m)), dt(dt_), setup(s), noise(s, dt_), opt(o) {
+      : robot(r),
+        model_holder(std::make_shared<const MujocoModel>(std::move(m))),
+        mm(*model_holder),
+        d(mm.model.get(), mm.make_data()),
+        ik(mm.model.get(), mm.make_data()),
+        est(mm.model.get(), mm.make_data()),
+        dt(dt_),
+        setup(s),
+        noise(s, dt_),
+        opt(o) {
     const mjModel* M = mm.model.get();
     if (std::abs(M->opt.timestep - dt) > 1e-12)
       throw InputError(mm.source + ": the model's timestep " + std::to_string(M->opt.timestep) +
                        " s differs from the control period " + std::to_string(dt) + " s");
-    d = mm.make_data();
-    ik = mm.make_data();
-
-    est = mm.make_data();
     for (int sd = 0; sd < 2; ++sd) {
       foot_site[sd] = mj_name2id(M, mjOBJ_SITE, kFootSite[sd]);
       if (foot_site[sd] < 0) throw InputError(mm.source + ": no site named '" + kFootSite[sd] + "'");
@@ -143,6 +168,8 @@ struct MujocoPlant::Impl {
           s.t0 = t;
         }
         const plan::Step& goal = walk->steps[std::size_t(to)];
+        s.goal = goal.position;
+        s.goal_yaw = goal.yaw;
         // touch down at `swing_fraction` of the single support and stand there for the rest
         const double t_land = seg.t_start + opt.swing_fraction * seg.spec.duration;
         const double u = std::clamp((t - s.t0) / std::max(t_land - s.t0, 1e-9), 0.0, 1.0);
@@ -252,7 +279,16 @@ MujocoPlant::MujocoPlant(const robot::Robot& robot, const std::string& model_pat
     : impl_(std::make_unique<Impl>(robot, load_mujoco_model(model_path, terrain_for_walk(walk, robot)), dt, sensors,
                                    opt)) {}
 
+MujocoPlant::MujocoPlant(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
 MujocoPlant::~MujocoPlant() = default;
+
+std::unique_ptr<Plant> MujocoPlant::clone() const {
+  std::unique_ptr<MujocoPlant> p(new MujocoPlant(std::make_unique<Impl>(*impl_)));
+  p->truth_ = truth_;
+  p->readings_ = readings_;
+  return p;
+}
 
 const mjModel* MujocoPlant::model() const { return impl_->mm.model.get(); }
 const mjData* MujocoPlant::data() const { return impl_->d.get(); }
@@ -292,7 +328,11 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
 void MujocoPlant::follow(const plan::Footsteps& walk, const plan::Plan& plan) {
   impl_->walk = &walk;
   impl_->plan = &plan;
-  for (auto& s : impl_->swing) s.restart = s.target >= 0;
+  // a swing starts again from where the foot is only when its step moved (a copy of the
+  // plant told to follow an equal walk keeps its swing)
+  for (auto& s : impl_->swing)
+    s.restart = s.target >= 0 && std::size_t(s.target) < walk.steps.size() &&
+                (walk.steps[std::size_t(s.target)].position != s.goal || walk.steps[std::size_t(s.target)].yaw != s.goal_yaw);
 }
 
 const SensorReadings& MujocoPlant::measure(const Eigen::Vector3d& push) {

@@ -61,12 +61,15 @@ class MujocoPlant final : public Plant {
   const GroundTruth& truth() const override { return truth_; }
   const char* name() const override { return "mujoco"; }
   std::optional<std::string> fallen() const override;
+  /// A copy at the same state sharing the compiled model (read-only; safe across threads).
+  std::unique_ptr<Plant> clone() const override;
 
   const mjModel* model() const;
   const mjData* data() const;
 
  private:
   struct Impl;
+  explicit MujocoPlant(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
   GroundTruth truth_;
   SensorReadings readings_;

@@ -13,6 +13,7 @@
 //   advance(cmd, F(t)) the period [t, t + dt) under the command and F(t) held
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -58,6 +59,9 @@ class Plant {
   /// A physical fall the plant can tell (a multibody robot: a body other than the soles on
   /// the ground), as a reason; the LIPM cannot fall physically.
   virtual std::optional<std::string> fallen() const { return std::nullopt; }
+  /// An independent copy at the same state (a sweep finishes copies of one undisturbed
+  /// start); it keeps realising the walk it was told to follow until the next follow().
+  virtual std::unique_ptr<Plant> clone() const = 0;
 };
 
 }  // namespace gaitkit::sim

@@ -195,6 +195,8 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
     run_options.margins = std::make_shared<const DecisionMargins>(walk, plan, robot, base.dt, probe.n_ticks(), 0, true);
   }
   const unsigned threads = std::max(1u, options.threads);
+  // one plant built here (a model compiled once), copied at the start of every unit
+  const std::unique_ptr<Plant> prototype = make_plant(options.plant, robot, walk, base.dt, base.sensors);
   const std::vector<Unit> units = work_units(axes, base, t_ref, indices, threads);
   std::vector<std::optional<SweepCell>> cells(indices.size());
   std::atomic<std::size_t> next{0}, done{0};
@@ -209,20 +211,20 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
       try {
         const Unit& unit = units[u];
         std::optional<ClosedLoop> start_loop;
-        std::optional<LipmPlant> start_plant;
+        std::unique_ptr<Plant> start_plant;
         for (std::size_t slot : unit.slots) {
           if (stopped()) return;
           CellSetup s = cell_setup(axes, base, t_ref, indices[slot]);
           if (!start_loop) {  // the common start of the unit's runs
             start_loop.emplace(walk, robot, s.cfg);
-            start_plant.emplace(robot, s.cfg.dt, s.cfg.sensors);
+            start_plant = prototype->clone();
             start_loop->start(*start_plant);
             start_loop->run_undisturbed_to(*start_plant, unit.start_tick);
           }
           ClosedLoop loop = *start_loop;
-          LipmPlant plant = *start_plant;
-          loop.rebind(plant);  // the copied plant follows the copied loop's walk (Plant::follow)
-          const SimResult res = loop.finish(plant, s.push, {}, run_options);
+          const std::unique_ptr<Plant> plant = start_plant->clone();
+          loop.rebind(*plant);  // the copied plant follows the copied loop's walk (Plant::follow)
+          const SimResult res = loop.finish(*plant, s.push, {}, run_options);
           SweepCell& c = s.cell;
           c.poles = res.poles;
           c.recovered = res.recovered;

@@ -20,6 +20,7 @@
 
 #include "gaitkit/io/csv.h"
 #include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/plant_choice.h"
 
 namespace gaitkit::sim {
 
@@ -73,6 +74,7 @@ std::vector<std::size_t> shard_cells(std::size_t total, const Shard& shard);
 
 struct SweepOptions {
   unsigned threads = 1;
+  PlantChoice plant;       ///< what every cell runs on (the multibody robot: one model shared by the workers)
   bool early_stop = true;  ///< end each cell once its outcome is decided (early_stop.h)
   /// When set and non-zero (a signal number, io/interrupt.h), the workers take no new cell:
   /// run_sweep_cells returns the cells finished so far.

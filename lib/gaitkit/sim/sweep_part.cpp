@@ -80,10 +80,10 @@ std::string first_cells(const std::vector<std::size_t>& cells) {
 }  // namespace
 
 io::Json sweep_identity(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
-                        const SimConfig& base) {
+                        const SimConfig& base, const io::Json& plant) {
   return {{"schema", kSweepPartSchema},
           {"build", {{"version", build_version()}, {"id", build_id()}}},
-          {"plant", "lipm"},
+          {"plant", plant},
           {"walk", plan::footsteps_to_json(walk)},
           {"robot", robot::robot_to_json(robot)},
           {"axes", axes_json(axes)},
@@ -91,8 +91,8 @@ io::Json sweep_identity(const plan::Footsteps& walk, const robot::Robot& robot, 
 }
 
 std::string sweep_fingerprint(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
-                              const SimConfig& base) {
-  return fnv1a64_hex(sweep_identity(walk, robot, axes, base).dump());
+                              const SimConfig& base, const io::Json& plant) {
+  return fnv1a64_hex(sweep_identity(walk, robot, axes, base, plant).dump());
 }
 
 std::string sweep_part_text(const SweepPart& part) {

@@ -47,9 +47,10 @@ std::string build_id();
 
 /// What the fingerprint is computed over (canonical: keys sorted, numbers in round-trip form).
 io::Json sweep_identity(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
-                        const SimConfig& base);
+                        const SimConfig& base, const io::Json& plant = "lipm");
+/// `plant`: plant_identity() of the plant the cells run on.
 std::string sweep_fingerprint(const plan::Footsteps& walk, const robot::Robot& robot, const SweepAxes& axes,
-                              const SimConfig& base);
+                              const SimConfig& base, const io::Json& plant = "lipm");
 /// FNV-1a 64 of the bytes, as 16 hex digits.
 std::string fnv1a64_hex(std::string_view bytes);
 
