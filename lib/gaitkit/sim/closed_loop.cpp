@@ -133,7 +133,9 @@ SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, c
   // early stop: checked every kCheckTicks ticks once the push is over (force zero from the
   // tick after next: its profile ended a whole period before)
   constexpr std::size_t kCheckTicks = 10;
-  const bool early = options.early_stop && early_stop_applies_;
+  // (the prediction behind the early stop is exact on the LIPM plant only: elsewhere every
+  // run goes to its end)
+  const bool early = options.early_stop && early_stop_applies_ && plant.is_exact_lipm();
   const double push_over = push ? push->end() + cfg_.dt : 0.0;
   std::size_t next_check = 0;
   bool decided_recovered = false;

@@ -27,6 +27,7 @@ class LipmPlant final : public Plant {
   const GroundTruth& truth() const override { return truth_; }
   const char* name() const override { return "lipm"; }
   std::unique_ptr<Plant> clone() const override { return std::make_unique<LipmPlant>(*this); }
+  bool is_exact_lipm() const override { return true; }
 
  private:
   void update_support(std::size_t segment);

@@ -62,6 +62,9 @@ class Plant {
   /// An independent copy at the same state (a sweep finishes copies of one undisturbed
   /// start); it keeps realising the walk it was told to follow until the next follow().
   virtual std::unique_ptr<Plant> clone() const = 0;
+  /// True when the plant is the LIPM the controller assumes, integrated exactly: the early
+  /// stop's prediction of the rest of a run (early_stop.h) is exact only then.
+  virtual bool is_exact_lipm() const { return false; }
 };
 
 }  // namespace gaitkit::sim
