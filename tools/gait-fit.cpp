@@ -142,8 +142,9 @@ void check_scope(const Subcommands& sub, CLI::App* chosen, ProblemKind kind) {
   for (std::size_t i = 0; i < 3; ++i)
     if (sub[i] != chosen && name.rfind("-", 0) == 0 && sub[i]->get_option_no_throw(name)) owners.push_back(kProblems[i]);
   if (owners.empty())
-    throw InputError(std::string("gait-fit ") + fit::to_string(kind) + ": unexpected argument " + arg +
-                     " (gait-fit " + fit::to_string(kind) + " --help lists the options)");
+    throw InputError(std::string(fit::to_string(kind)) + ": unexpected argument " + arg +
+                     (name == "--window" ? " (the samples fitted are chosen with --time-window a:b, in s)"
+                                         : " (gait-fit " + std::string(fit::to_string(kind)) + " --help lists the options)"));
   throw InputError(std::string("gait-fit: ") + name + " is an option of the " + fit::to_string(owners[0]) +
                    (owners.size() > 1 ? std::string(" and ") + fit::to_string(owners[1]) + " problems"
                                       : std::string(" problem")) +

@@ -338,8 +338,10 @@ int main(int argc, char** argv) {
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
         "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
-        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv    # and --shard 1/2 -o part-1.csv elsewhere\n"
-        "  gait-sim merge part-0.csv part-1.csv -o map.csv\n"
+        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv    # shard 0 of 2, here or on another machine\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --shard 1/2 -q -o part-1.csv\n"
+        "  gait-sim merge part-0.csv part-1.csv -o map.csv    # = the unsharded map\n"
         "Each command has its own --help.\n"};
     io::cli::setup(app, "gait-sim");
     app.require_subcommand(1);
