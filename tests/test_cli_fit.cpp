@@ -34,6 +34,12 @@ TEST(FitCli, SidecarParametersAreNeverRead) {
   const double want[3] = {-15, -5, -1};
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(ja["poles"][std::size_t(i)]["value"].get<double>(), want[i], 0.05 * std::abs(want[i]));
   EXPECT_NO_THROW(io::parse_document(test::read_file(dir / "a.json"), "a.json", "fit"));
+  // the push found in the log, its keys with their units (they had none: "peak", "threshold")
+  const io::Json& push = ja["logs"][0]["push"];
+  EXPECT_TRUE(push["detected"].get<bool>()) << push.dump();
+  EXPECT_GT(push["peak_n"].get<double>(), push["threshold_n"].get<double>()) << push.dump();
+  EXPECT_GT(push["threshold_n"].get<double>(), 0.0) << push.dump();
+  EXPECT_FALSE(push.contains("peak") || push.contains("threshold")) << push.dump();
   // without a sidecar and without --robot: exit 2, saying what is missing
   fs::remove(log.string() + ".meta.json");
   const auto c = test::run(q(test::tool("gait-fit")) + " joint " + q(log) + " -q -o " + q(dir / "c.json"));
@@ -181,6 +187,9 @@ TEST(FitCli, AnOptionOfAnotherProblemIsAUsageError) {
       {"lpf --loss huber:0", "--loss: robust loss: expected a positive scale after ':', got '0'"},
       {"lpf --time-window 3", "--time-window: time window: expected a:b in seconds (either may be empty), got '3'"},
       {"lpf --time-window 3:1", "--time-window: time window: expected a < b, got '3:1'"},
+      // --window is gait-react's and gait-sim's step count; the fit's time range has its own name
+      {"lpf --window 1:3", "lpf: unexpected argument --window (the samples fitted are chosen with --time-window a:b, in s)"},
+      {"poles --bogus", "poles: unexpected argument --bogus (gait-fit poles --help lists the options)"},
   };
   for (const auto& [args, message] : cases) {
     const std::string problem = args.substr(0, args.find(' '));

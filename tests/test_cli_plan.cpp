@@ -102,6 +102,10 @@ TEST(GaitPlanCli, BadInputIsReportedWithPathAndExitCode2) {
        "plan.json: /steps: a \"rest\" plan needs at least 3 steps, got 2"},
       {"rest plan without rest timing", [&] { io::Json j = good; j["timing"].erase("rest_end"); return j.dump(); }(),
        "plan.json: /timing: missing required field \"rest_end\" (needed by a \"rest\" plan)"},
+      {"both COG heights", [&] { io::Json j = good; j["com_z"] = std::vector<double>(10, 0.8); return j.dump(); }(),
+       "plan.json: /: exactly one of \"com_height\" and \"com_z\" is required"},
+      {"no COG height", [&] { io::Json j = good; j.erase("com_height"); return j.dump(); }(),
+       "plan.json: /: exactly one of \"com_height\" and \"com_z\" is required"},
       {"com_z of the wrong length", [&] { io::Json j = good; j.erase("com_height"); j["com_z"] = {0.8, 0.8, 0.8}; return j.dump(); }(),
        "plan.json: /com_z: expected 10 heights (one per segment boundary), got 3"},
   };
@@ -184,6 +188,20 @@ TEST(GaitPlanCli, UnknownKeysAreErrorsWithTheNearestKnownOne) {
                            (test::source_dir() / "data/robots/robot.json").string() + " --push push.json -o log.csv");
   EXPECT_EQ(q.exit_code, 2);
   EXPECT_EQ(q.err, "gait-sim: push.json: /magnitud: unknown field; did you mean \"magnitude\"?\n");
+  // a posture and a column map
+  test::write_file(tmp / "posture.json", R"({"schema":"gaitkit.posture/1","joint":{}})");
+  const auto r = test::run("cd " + tmp.path().string() + " && " + test::tool("gait-robot").string() + " describe " +
+                           (test::source_dir() / "data/robots/hrp2class.urdf").string() + " --posture posture.json -o r.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "gait-robot: posture.json: /joint: unknown field; did you mean \"joints\"?\n");
+  test::write_file(tmp / "map.json", R"({"schema":"gaitkit.logmap/1","colums":{}})");
+  test::write_file(tmp / "log.csv", "t_s\n0\n");
+  const auto m = test::run("cd " + tmp.path().string() + " && " + test::tool("gait-fit").string() +
+                           " lpf log.csv --map map.json -q -o fit.json");
+  EXPECT_EQ(m.exit_code, 2);
+  EXPECT_EQ(m.err, "gait-fit: map.json: /colums: unknown field; did you mean \"columns\"?\n");
+  EXPECT_FALSE(fs::exists(tmp / "r.json"));
+  EXPECT_FALSE(fs::exists(tmp / "fit.json"));
 }
 
 // Likely unit mistakes are warned about (the run goes on).

@@ -119,6 +119,8 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
       {single_doc().dump(), "--weights 1,2", 2, "--weights: expected 4 weights (one per free step), got 2"},
       {single_doc().dump(), "--weights 1,x,1,1", 2, "--weights: 'x' is not a number"},
       {qp_doc({1, 2}).dump(), "", 2, "walk.json: /qp/weights: expected 4 weights (one per free step), got 2"},
+      {single_doc().dump(), "--max-deviation 0", 3,  // zero means no movement, as in gait-sim
+       "gait-react: numerical failure: infeasible bounds: no foot placement within the bounds meets the terminal condition"},
       {single_doc().dump(), "--max-deviation 0.00001", 3,
        "gait-react: numerical failure: infeasible bounds: no foot placement within the bounds meets the terminal condition"},
       {rest, "--at 2.5 --push missing.json", 2, "missing.json: cannot open file"},

@@ -2,9 +2,13 @@
 // file and JSON path, no output left behind).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <regex>
+#include <sstream>
 
 #include "gaitkit/io/json.h"
+#include "gaitkit/io/time_grid.h"
 #include "gaitkit/sim/log_format.h"
 #include "support/test_support.h"
 
@@ -115,6 +119,77 @@ TEST(GaitSimCli, MaxDeviationZeroMeansNoMovement) {
   EXPECT_EQ(fixed["parameters"]["max_deviation_m"], 0.0);
   for (const auto& m : moved["modified_steps"])
     for (const auto& d : m["delta"]) EXPECT_LE(std::abs(d.get<double>()), 0.25 + 1e-9);
+  // and in a sweep: no cell moves a step (column modified_steps), without the bound some do
+  const auto sweep = [&](const std::string& extra) {
+    const auto r = test::run(sim_tool() + " sweep " + walkp + " --robot " + robotp +
+                             " --impulse 20,40 --onset 0,0.3 --strategy step -q " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::vector<std::string> modified;
+    std::istringstream in(r.out);
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.substr(line.size() - 23), ",modified_steps,replans") << line;
+    while (std::getline(in, line)) {
+      const auto last = line.rfind(','), before = line.rfind(',', last - 1);
+      modified.push_back(line.substr(before + 1, last - before - 1));
+    }
+    EXPECT_EQ(modified.size(), 4u);
+    return modified;
+  };
+  EXPECT_EQ(sweep("--max-deviation 0"), (std::vector<std::string>{"0", "0", "0", "0"}));
+  const auto free = sweep("");
+  EXPECT_NE(std::count(free.begin(), free.end(), "0"), 4);
+}
+
+// t = k dt at dt's precision in the log's t_s, the summary's fall_time_s and the map's
+// fall_time_s cells (3.8930000000000002 was printed for a fall at tick 3893).
+TEST(GaitSimCli, TimesAreKDtInTheLogTheSummaryAndTheMap) {
+  test::TempDir tmp;
+  const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();
+  const std::string robotp = (test::source_dir() / "data/robots/robot.json").string();
+  const std::string pushp = (test::source_dir() / "data/pushes/forward.json").string();
+  for (const std::string dt : {"0.001", "0.002"}) {
+    const io::TimeGrid grid(std::stod(dt));
+    const auto r = test::run(sim_tool() + " run " + walkp + " --robot " + robotp + " --push " + pushp +
+                             " --strategy feedback --dt " + dt + " -o " + (tmp / "log.csv").string() + " --summary " +
+                             (tmp / "s.json").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream in(test::read_file(tmp / "log.csv"));
+    std::string line, t;
+    std::getline(in, line);
+    std::int64_t k = 0;
+    for (; std::getline(in, line); ++k) {
+      t = line.substr(0, line.find(','));
+      ASSERT_EQ(t, grid.text(k)) << "dt " << dt << ", row " << k;
+    }
+    // the fall (this push is too strong for the feedback alone) at the last row's time, as written
+    const std::string summary = test::read_file(tmp / "s.json");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(summary, m, std::regex(R"re("fall_time_s": ([^,
+]+))re"))) << summary;
+    EXPECT_EQ(m[1].str(), t) << "dt " << dt;
+    EXPECT_GT(k, 1000);
+  }
+  const auto sw = test::run(sim_tool() + " sweep " + walkp + " --robot " + robotp +
+                            " --impulse 30,45,60 --onset 0,0.13,0.29 --strategy feedback -q");
+  ASSERT_EQ(sw.exit_code, 0) << sw.err;
+  std::istringstream in(sw.out);
+  std::string line;
+  std::getline(in, line);
+  int falls = 0;
+  const io::TimeGrid grid(0.001);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    ASSERT_GE(f.size(), 11u) << line;
+    if (f[10].empty()) continue;
+    ++falls;
+    const auto idx = grid.index(std::stod(f[10]));
+    ASSERT_TRUE(idx) << line;
+    EXPECT_EQ(f[10], grid.text(*idx)) << line;
+  }
+  EXPECT_GT(falls, 2);
 }
 
 // The summary's push block is a push document (it reads back to the same push); the noise
