@@ -3,6 +3,8 @@
 // the warnings and --strict (exit 3, no output).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "gaitkit/io/json.h"
@@ -114,7 +116,21 @@ TEST(FeasibilityCli, ImpossibleResultsAreReportedInTheBlockAndOnStderr) {
   EXPECT_FALSE(b["feasible"].get<bool>());
   EXPECT_EQ(b["violations"].size(), 4u);
   EXPECT_EQ(b["violations"][0]["kind"], "zmp-outside-support");
-  EXPECT_EQ(b["violations"][0]["worst_t_s"], 2.55);
+  // how far and when: the interval outside the sole, the worst instant and the ZMP there
+  const io::Json& z = b["violations"][0];
+  EXPECT_EQ(z["phase"], "SS");
+  EXPECT_EQ(z["steps"], io::Json::array({2}));
+  EXPECT_EQ(z["t_start_s"], 2.509);
+  EXPECT_EQ(z["t_end_s"], 2.591);
+  EXPECT_EQ(z["worst_t_s"], 2.55);
+  EXPECT_NEAR(z["distance_m"].get<double>(), 0.746, 5e-4);
+  EXPECT_NEAR(z["zmp_m"][0].get<double>(), -0.332, 5e-4);
+  EXPECT_NEAR(z["zmp_m"][1].get<double>(), -0.597, 5e-4);
+  // the right foot of step 3 lands at y = 0.1, left of the left foot of step 2 at 0.095
+  const io::Json& c = b["violations"][1];
+  EXPECT_EQ(c["kind"], "crossing");
+  EXPECT_EQ(c["steps"], io::Json::array({2, 3}));
+  EXPECT_NEAR(c["wrong_side_m"].get<double>(), 0.005, 1e-12);
   EXPECT_EQ(b["checked"]["zmp_support"], "the default sole 0.24 x 0.14 m (no robot document)");
   // the QP of the first README example before issue 15 (both axes): the last feet overlap
   const auto q = test::run("cd " + tmp.path().string() + " && " + tool("gait-react") + " " + data("plans/single-start.json") +
@@ -179,4 +195,64 @@ TEST(FeasibilityCli, TheShippedExamplesWriteAFeasibleBlock) {
     expect_valid_block(block);
     EXPECT_TRUE(block["feasible"].get<bool>()) << c.command << "\n" << block.dump(1);
   }
+}
+
+// Reach without --strict: warnings (at most 5, then how many more), the block lists them all.
+TEST(FeasibilityCli, StepsBeyondTheReachAreWarningsAndInTheBlock) {
+  test::TempDir tmp;
+  const auto r = test::run("cd " + tmp.path().string() + " && " + tool("gait-plan") + " " + data("plans/straight.json") +
+                           " --max-step 0.25 -o t.csv --json p.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("gait-plan: warning: infeasible: step 2 lands 0.276 m from step 1, beyond the reach of 0.250 m\n", 0),
+            0u)
+      << r.err;
+  EXPECT_NE(r.err.find("gait-plan: warning: infeasible: 2 more violations (see the feasibility block)\n"), std::string::npos)
+      << r.err;
+  const io::Json b = io::Json::parse(test::read_file(tmp / "p.json"))["feasibility"];
+  expect_valid_block(b);
+  EXPECT_EQ(b["checked"]["max_step_m"], 0.25);
+  ASSERT_EQ(b["violations"].size(), 7u);  // steps 2..8 of the straight walk: 0.2 m ahead and 0.19 m across
+  for (const auto& v : b["violations"]) {
+    EXPECT_EQ(v["kind"], "reach");
+    EXPECT_NEAR(v["length_m"].get<double>(), std::hypot(0.2, 0.19), 1e-9);
+    EXPECT_EQ(v["max_step_m"], 0.25);
+  }
+  EXPECT_TRUE(fs::is_regular_file(tmp / "t.csv"));
+}
+
+// gait-sim checks the walk again after the reactive steps moved it: a push to the right in
+// the left foot's swing moves that foot 0.25 m to the right, across the right foot.
+TEST(FeasibilityCli, ReactiveStepsThatCrossTheFeetAreReported) {
+  test::TempDir tmp;
+  test::write_file(tmp / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,)"
+                                      R"("magnitude":150,"direction_deg":270})");
+  const std::string cmd = "cd " + tmp.path().string() + " && " + tool("gait-sim") + " run " + data("plans/straight.json") +
+                          " --robot " + data("robots/robot.json") + " --push push.json --strategy step -o log.csv --summary s.json";
+  const auto r = test::run(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.rfind("gait-sim: warning: infeasible: after the reactive steps: steps 3 and 4 cross: the left foot (step 4) "
+                        "is 0.060 m to the right of the right foot (step 3), in its frame\n",
+                        0),
+            0u)
+      << r.err;
+  const io::Json s = io::Json::parse(test::read_file(tmp / "s.json"));
+  expect_valid_block(s["feasibility"]);
+  EXPECT_FALSE(s["feasibility"]["feasible"].get<bool>());
+  const io::Json& v = s["feasibility"]["violations"][0];
+  EXPECT_EQ(v["kind"], "crossing");
+  EXPECT_EQ(v["steps"], io::Json::array({3, 4}));
+  EXPECT_NEAR(v["wrong_side_m"].get<double>(), 0.06, 1e-9);
+  // the step that crossed is one the reactive stepping moved, by the whole reach to the right
+  ASSERT_FALSE(s["modified_steps"].empty());
+  EXPECT_EQ(s["modified_steps"][0]["index"], 4);
+  EXPECT_NEAR(s["modified_steps"][0]["delta"][1].get<double>(), -0.25, 1e-9);
+  // --strict: exit 3, no log, no sidecar, no summary
+  fs::remove(tmp / "log.csv");
+  fs::remove(tmp / "log.csv.meta.json");
+  fs::remove(tmp / "s.json");
+  const auto strict = test::run(cmd + " --strict");
+  EXPECT_EQ(strict.exit_code, 3);
+  EXPECT_EQ(strict.err.rfind("gait-sim: infeasible: after the reactive steps: steps 3 and 4 cross: ", 0), 0u) << strict.err;
+  EXPECT_EQ(std::count(strict.err.begin(), strict.err.end(), '\n'), 1) << strict.err;
+  for (const char* f : {"log.csv", "log.csv.meta.json", "s.json"}) EXPECT_FALSE(fs::exists(tmp / f)) << f;
 }
