@@ -1,0 +1,166 @@
+// Plots a paper can use (issue 15, item 8), checked on the figure matplotlib saves: a
+// sitecustomize module on PYTHONPATH (written by the test) wraps Figure.savefig and records,
+// per figure, the title, every axis' title, labels and scale, the edges of its cell meshes and
+// the lowest value drawn, then the script's own code saves the PNG as usual.
+//   plot-map: no cell edges on a 50 x 50 map (they hatch it), edges on a coarse one; the
+//             default title says what is drawn; --title "" removes it;
+//   plot-fit: units in the titles and axis labels;
+//   fig2:     the deviations on a symmetric log scale starting at 0, zeros drawn at 0;
+//   every plot script takes -o PNG and the PNG positionally.
+// Skipped when /usr/bin/python3 has no matplotlib (scripts/setup installs it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "gaitkit/io/json.h"
+#include "support/fit_logs.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using namespace gaitkit;
+using test::q;
+
+namespace {
+
+const char* kHook = R"py(
+import json, math, os
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.collections, matplotlib.figure
+
+_save = matplotlib.figure.Figure.savefig
+
+def _lowest(ax):
+    ys = [y for line in ax.get_lines() for y in line.get_ydata() if isinstance(y, (int, float)) and math.isfinite(y)]
+    return min(ys) if ys else None
+
+def _record(fig, fname, *args, **kwargs):
+    axes = []
+    for ax in fig.axes:
+        meshes = [c for c in ax.collections if isinstance(c, matplotlib.collections.QuadMesh)]
+        axes.append({"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+                     "yscale": ax.get_yscale(), "ylim": list(ax.get_ylim()), "lowest": _lowest(ax),
+                     "mesh_edges": [float(max(list(m.get_linewidths()) + [0.0])) for m in meshes]})
+    title = fig._suptitle.get_text() if fig._suptitle is not None else None
+    with open(os.environ["GAITKIT_PLOT_REPORT"], "a") as f:
+        f.write(json.dumps({"file": os.path.basename(str(fname)), "title": title, "axes": axes}) + "\n")
+    return _save(fig, fname, *args, **kwargs)
+
+matplotlib.figure.Figure.savefig = _record
+)py";
+
+class Plots : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (test::run("/usr/bin/python3 -c 'import matplotlib'").exit_code != 0)
+      GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (scripts/setup installs python3-matplotlib): test skipped";
+    fs::create_directory(tmp_ / "hook");
+    test::write_file(tmp_ / "hook/sitecustomize.py", kHook);
+  }
+
+  /// Runs a plot script (the system python, the hook on PYTHONPATH); the figures it saved.
+  std::vector<io::Json> plot(const std::string& args) {
+    fs::remove(tmp_ / "report.jsonl");
+    const auto r = test::run("cd " + q(tmp_.path()) + " && GAITKIT_BIN=" + q(test::tool("gait-plan").parent_path()) +
+                             " GAITKIT_PLOT_REPORT=" + q(tmp_ / "report.jsonl") + " PYTHONPATH=" + q(tmp_ / "hook") +
+                             " PATH=/usr/bin:$PATH " + q(test::source_dir() / "scripts") + "/" + args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    std::vector<io::Json> figs;
+    std::istringstream in(test::read_file(tmp_ / "report.jsonl"));
+    for (std::string l; std::getline(in, l);) figs.push_back(io::Json::parse(l));
+    EXPECT_FALSE(figs.empty()) << args << ": no figure saved\n" << r.err;
+    return figs;
+  }
+
+  /// A recovery map on an n x n grid of impulse x onset (recovered below a line).
+  fs::path map(int n) {
+    const fs::path p = tmp_ / ("map" + std::to_string(n) + ".csv");
+    std::ostringstream s;
+    s << "impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
+         "fall_time_s,peak_zmp_deviation_m,modified_steps,replans\n";
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double impulse = 60.0 * i / (n - 1), onset = 0.8 * j / (n - 1);
+        const bool ok = impulse < 40 - 20 * onset;
+        s << impulse << "," << onset << ",0,0.1,20,-0.5,-3.5,-20,combined," << ok << "," << (ok ? "" : "3.5") << ",0.1,0,0\n";
+      }
+    test::write_file(p, s.str());
+    return p;
+  }
+
+  test::TempDir tmp_;
+};
+
+std::string title_of(const io::Json& fig) { return fig["title"].is_null() ? "" : fig["title"].get<std::string>(); }
+
+}  // namespace
+
+TEST_F(Plots, MapsHaveNoCellEdgesWhenFineAndTitlesThatSayWhatIsDrawn) {
+  const auto fine = plot("plot-map " + q(map(50)) + " -o fine.png");
+  ASSERT_EQ(fine.size(), 1u);
+  ASSERT_FALSE(fine[0]["axes"].empty());
+  for (const auto& ax : fine[0]["axes"])
+    for (const auto& w : ax["mesh_edges"]) EXPECT_EQ(w.get<double>(), 0.0) << "cell edges on a 50 x 50 map";
+  EXPECT_EQ(title_of(fine[0]).rfind("recovered or fell after a push, by impulse and onset", 0), 0u) << title_of(fine[0]);
+  EXPECT_NE(fine[0]["axes"][0]["title"].get<std::string>().find("combined, direction 0"), std::string::npos);
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "fine.png"));
+  const auto coarse = plot("plot-map " + q(map(4)) + " coarse.png --title ''");  // the PNG positionally
+  ASSERT_EQ(coarse.size(), 1u);
+  double edges = 0;
+  for (const auto& ax : coarse[0]["axes"])
+    for (const auto& w : ax["mesh_edges"]) edges = std::max(edges, w.get<double>());
+  EXPECT_GT(edges, 0.0) << "a 4 x 4 map shows its cells";
+  EXPECT_EQ(title_of(coarse[0]), "");
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "coarse.png"));
+  EXPECT_EQ(title_of(plot("plot-map " + q(map(4)) + " -o t.png --title 'Fig. 5'")[0]), "Fig. 5");
+}
+
+TEST_F(Plots, FitPlotsCarryUnitsInTitlesAndLabels) {
+  const fs::path log = test::gait_sim_log(tmp_, "log.csv");
+  struct Case {
+    std::string problem, unit, estimate;
+  };
+  for (const Case& c : {Case{"lpf", "[N]", "rad/s"}, Case{"joint", "[m]", "1/s"}}) {
+    const auto r = test::run(q(test::tool("gait-fit")) + " " + c.problem + " " + q(log) + " -q -o " +
+                             q(tmp_ / (c.problem + ".json")) + " --residuals " + q(tmp_ / (c.problem + ".csv")));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto figs = plot("plot-fit " + c.problem + ".csv --fit " + c.problem + ".json " + c.problem + ".png");  // (after --fit)
+    ASSERT_EQ(figs.size(), 1u);
+    EXPECT_EQ(title_of(figs[0]).rfind("gait-fit " + c.problem + ": ", 0), 0u) << title_of(figs[0]);
+    EXPECT_NE(title_of(figs[0]).find(c.estimate), std::string::npos) << title_of(figs[0]);
+    for (const auto& ax : figs[0]["axes"]) {
+      EXPECT_NE(ax["ylabel"].get<std::string>().find(c.unit), std::string::npos) << ax.dump();
+      if (!ax["title"].get<std::string>().empty())
+        EXPECT_NE(ax["title"].get<std::string>().find(c.unit), std::string::npos) << ax.dump();
+      if (!ax["xlabel"].get<std::string>().empty()) EXPECT_EQ(ax["xlabel"], "t [s]");
+    }
+    EXPECT_TRUE(fs::is_regular_file(tmp_ / (c.problem + ".png")));
+  }
+}
+
+TEST_F(Plots, Fig2DrawsZeroDeviationsAtZero) {
+  const auto figs = plot("fig2 -o " + q(tmp_ / "fig2"));
+  ASSERT_EQ(figs.size(), 1u);
+  int deviation_axes = 0;
+  for (const auto& ax : figs[0]["axes"]) {
+    if (ax["ylabel"].get<std::string>().rfind("|ZMP - reference| [m]", 0) != 0) continue;
+    ++deviation_axes;
+    EXPECT_EQ(ax["yscale"], "symlog");
+    EXPECT_EQ(ax["ylim"][0].get<double>(), 0.0) << "the axis starts at an exact zero, not a log floor";
+    EXPECT_EQ(ax["lowest"].get<double>(), 0.0) << "a zero deviation is drawn as 0";
+  }
+  EXPECT_EQ(deviation_axes, 2);  // analytic and preview
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "fig2/fig2.png"));
+}
+
+TEST_F(Plots, TrajectoryPlotsTakeThePngEitherWay) {
+  const auto r = test::run(q(test::tool("gait-plan")) + " " + q(test::source_dir() / "data/plans/straight.json") + " -o " +
+                           q(tmp_ / "t.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(title_of(plot("plot-trajectory t.csv -o a.png")[0]).rfind("t.csv", 0), 0u);
+  plot("plot-trajectory t.csv --no-phases b.png");  // the PNG after an option
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "a.png"));
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "b.png"));
+}
