@@ -48,8 +48,11 @@ int main(int argc, char** argv) {
     io::for_flag("--dt", [&] { plan::check_sampling_period(analytic, dt); });
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    const io::Json feasibility = sim::checked_feasibility(
-        steps, &analytic, {rob ? &*rob : nullptr, io::source_name(robot_file), max_step}, strict);
+    sim::FeasibilityOptions fopt;
+    fopt.robot = rob ? &*rob : nullptr;
+    fopt.robot_source = io::source_name(robot_file);
+    fopt.max_step = max_step;
+    const io::Json feasibility = sim::checked_feasibility(steps, &analytic, fopt, strict);
     // Outputs are committed only once everything succeeded.
     std::unique_ptr<io::OutputFile> json_file;
     if (!json_out.empty()) {

@@ -102,7 +102,10 @@ int main(int argc, char** argv) {
     const plan::Footsteps& steps = source.walk;
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    const sim::FeasibilityOptions fopt{rob ? &*rob : nullptr, io::source_name(robot_file), max_step};
+    sim::FeasibilityOptions fopt;
+    fopt.robot = rob ? &*rob : nullptr;
+    fopt.robot_source = io::source_name(robot_file);
+    fopt.max_step = max_step;
     io::Json doc;
     std::unique_ptr<io::OutputFile> traj;
     if (!trajectory.empty()) traj = std::make_unique<io::OutputFile>(trajectory);

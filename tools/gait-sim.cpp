@@ -124,7 +124,10 @@ struct RunCommand {
     io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
     // the walk as given (its ideal ZMP on the robot's soles), before anything is written
     const plan::Plan ideal = plan::plan_analytic(walk);
-    const sim::FeasibilityOptions fopt{&robot, io::source_name(c.robot), max_step};
+    sim::FeasibilityOptions fopt;
+    fopt.robot = &robot;
+    fopt.robot_source = io::source_name(c.robot);
+    fopt.max_step = max_step;
     sim::Feasibility feasibility = sim::check_feasibility(walk, &ideal, fopt);
     sim::report_feasibility(feasibility, strict);
     std::optional<sim::SimPush> push;
