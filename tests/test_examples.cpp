@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <map>
 #include <filesystem>
@@ -40,13 +41,25 @@ std::string trim(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-/// Shell lines -> commands: a line ending in '\' continues on the next; '#' lines are comments.
+/// Shell lines -> commands: a line ending in '\' continues on the next; '#' lines are comments;
+/// a here-document (<<'TAG' or <<TAG) belongs to its command, up to its TAG line.
 std::vector<std::string> commands_of(const std::vector<std::string>& lines) {
+  static const std::regex here(R"(<<-?'?([A-Za-z_]+)'?)");
   std::vector<std::string> out;
-  std::string cur;
+  std::string cur, tag;
   for (const auto& raw : lines) {
     const std::string l = trim(raw);
+    if (!tag.empty()) {
+      cur += "\n" + raw;
+      if (l == tag) out.push_back(cur), cur.clear(), tag.clear();
+      continue;
+    }
     if (cur.empty() && (l.empty() || l[0] == '#')) continue;
+    if (std::smatch m; std::regex_search(l, m, here)) {
+      cur += l;
+      tag = m[1];
+      continue;
+    }
     if (!l.empty() && l.back() == '\\') {
       cur += trim(l.substr(0, l.size() - 1)) + " ";
       continue;
@@ -65,15 +78,16 @@ std::vector<std::string> lines_of(const std::string& text) {
   return v;
 }
 
-std::vector<Example> readme_examples() {
-  const auto lines = lines_of(test::read_file(test::source_dir() / "README.md"));
+/// The ```sh blocks of a README (a path relative to the repository).
+std::vector<Example> readme_examples(const std::string& readme) {
+  const auto lines = lines_of(test::read_file(test::source_dir() / readme));
   std::vector<Example> out;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (lines[i] != "```sh") continue;
     std::vector<std::string> block;
     std::size_t j = i + 1;
     for (; j < lines.size() && lines[j] != "```"; ++j) block.push_back(lines[j]);
-    out.push_back({"README.md:" + std::to_string(i + 1), commands_of(block)});
+    out.push_back({readme + ":" + std::to_string(i + 1), commands_of(block)});
     i = j;
   }
   return out;
@@ -98,19 +112,36 @@ const char* kHelps[] = {"gait-plan",  "gait-react",     "gait-sim",       "gait-
                         "gait-robot", "gait-robot describe", "gait-robot check", "scripts/sweep-parallel",
                         "scripts/sweep-slurm"};
 
-std::vector<Example> help_examples() {
-  std::vector<Example> out;
-  for (const std::string h : kHelps) {
-    const std::string exe = h.rfind("scripts/", 0) == 0 ? (test::source_dir() / h).string()
-                                                         : test::tool(h.substr(0, h.find(' '))).string() +
-                                                               (h.find(' ') == std::string::npos ? "" : h.substr(h.find(' ')));
-    const auto r = test::run(exe + " --help");
-    EXPECT_EQ(r.exit_code, 0) << h;
-    Example e{h + " --help", help_example(r.out)};
-    EXPECT_FALSE(e.commands.empty()) << h << " --help shows no example:\n" << r.out;
-    out.push_back(e);
+std::string help_command(const std::string& h) {
+  if (h.rfind("scripts/", 0) == 0) return (test::source_dir() / h).string() + " --help";
+  const auto space = h.find(' ');
+  return test::tool(h.substr(0, space)).string() + (space == std::string::npos ? "" : h.substr(space)) + " --help";
+}
+
+const char* kReadmes[] = {"README.md", "data/robots/README.md", "lib/gaitkit/fit/README.md"};
+
+/// Where an example is printed: a README block (its ```sh line) or a --help (kHelps). Only the
+/// READMEs are read to list them; a --help runs in its own test.
+struct Source {
+  std::string readme;  ///< "" for a --help
+  std::size_t index;   ///< the block of the README, or the entry of kHelps
+  std::string name;    ///< "README.md:105", "gait-sim run --help"
+};
+void PrintTo(const Source& s, std::ostream* os) { *os << s.name; }
+
+std::vector<Source> all_sources() {
+  std::vector<Source> v;
+  for (const char* r : kReadmes) {
+    const auto blocks = readme_examples(r);
+    for (std::size_t i = 0; i < blocks.size(); ++i) v.push_back({r, i, blocks[i].where});
   }
-  return out;
+  for (std::size_t i = 0; i < std::size(kHelps); ++i) v.push_back({"", i, std::string(kHelps[i]) + " --help"});
+  return v;
+}
+
+Example example_at(const Source& s) {
+  if (!s.readme.empty()) return readme_examples(s.readme).at(s.index);
+  return {s.name, help_example(test::run(help_command(kHelps[s.index])).out)};
 }
 
 /// What the test runs instead of a printed command (see the header); `used` counts matches.
@@ -227,24 +258,61 @@ TEST(Examples, CommandsAreExtractedAsAShellReadsThem) {
   EXPECT_EQ(outputs_of("scripts/plot-map map.csv map.png"), (std::vector<std::string>{"map.png"}));
   EXPECT_EQ(outputs_of("scripts/sweep-parallel -j 2 -o m.csv -- w.json --robot r.json -o x"),
             (std::vector<std::string>{"m.csv"}));
+  EXPECT_EQ(commands_of({"cat > p.json <<'J'", "{\"a\":", " 1}", "J", "gait-sim run w.json --push p.json"}),
+            (std::vector<std::string>{"cat > p.json <<'J'\n{\"a\":\n 1}\nJ", "gait-sim run w.json --push p.json"}));
   EXPECT_TRUE(outputs_of("gait-plan w.json | head").empty());
   EXPECT_TRUE(outputs_of("scripts/sweep-slurm --dry-run -o m.csv -- w.json").empty());
 }
 
-TEST(Examples, EveryReadmeCommandRunsAsPrinted) {
-  const auto examples = readme_examples();
-  std::size_t n = 0;
-  for (const auto& e : examples) n += e.commands.size();
-  EXPECT_GE(examples.size(), 8u);  // quick start, gait-plan, gait-react, gait-sim (3), gait-fit, gait-robot
-  EXPECT_GE(n, 20u);
+// One test per README block and per --help (GAITKIT_FULL_EXAMPLES=1: the sweeps at full size).
+class ExampleRuns : public ::testing::TestWithParam<Source> {};
+
+TEST_P(ExampleRuns, AsPrinted) {
+  const Example e = example_at(GetParam());
+  ASSERT_FALSE(e.commands.empty()) << e.where << ": no command";
   Rules rules;
-  run_examples(examples, rules);
-  for (const auto& b : rules.builders) EXPECT_GT(rules.used[b], 0) << b << ": no README command left to replace";
-  EXPECT_GT(rules.used[rules.smaller[0].first], 0) << "no 50 x 50 map left in README.md";
+  run_examples({e}, rules);
 }
 
-TEST(Examples, EveryHelpExampleRunsAsPrinted) {
+INSTANTIATE_TEST_SUITE_P(Docs, ExampleRuns, ::testing::ValuesIn(all_sources()),
+                         [](const ::testing::TestParamInfo<Source>& info) {
+                           std::string name = info.param.name;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(Examples, EveryReadmeAndEveryHelpHasExamples) {
+  for (const char* r : kReadmes) {
+    const auto blocks = readme_examples(r);
+    EXPECT_FALSE(blocks.empty()) << r;
+    for (const auto& b : blocks) EXPECT_FALSE(b.commands.empty()) << b.where << ": an empty block";
+  }
+  std::size_t readme_commands = 0;
+  for (const auto& b : readme_examples("README.md")) readme_commands += b.commands.size();
+  EXPECT_GE(readme_commands, 20u);
+  for (const std::string h : kHelps) {
+    const auto r = test::run(help_command(h));
+    EXPECT_EQ(r.exit_code, 0) << h;
+    EXPECT_FALSE(help_example(r.out).empty()) << h << " --help shows no example:\n" << r.out;
+  }
+}
+
+// Every rule of what is not run as printed still matches a printed command.
+TEST(Examples, EveryExceptionMatchesAPrintedCommand) {
   Rules rules;
-  run_examples(help_examples(), rules);
-  EXPECT_GT(rules.used[rules.smaller[0].first], 0) << "no 50 x 50 map left in a --help";
+  for (const auto& s : all_sources())
+    for (const auto& c : example_at(s).commands) rules.apply(c);
+  for (const auto& b : rules.builders) EXPECT_GT(rules.used[b], 0) << b << ": no command left to replace";
+  for (const auto& r : rules.smaller) EXPECT_GT(rules.used[r.first], 0) << r.first << ": no command left to shrink";
+}
+
+// The scripts table of README.md lists every script (it said the fit stage was skipped
+// long after gait-fit existed).
+TEST(Examples, EveryScriptIsInTheReadmeTable) {
+  const std::string readme = test::read_file(test::source_dir() / "README.md");
+  for (const auto& e : fs::directory_iterator(test::source_dir() / "scripts"))
+    EXPECT_TRUE(std::regex_search(readme, std::regex("\\| (`scripts/[a-z-]+`, )*`scripts/" + e.path().filename().string() + "[` ]")))
+        << "scripts/" << e.path().filename().string() << " is not in README.md's scripts table";
+  EXPECT_EQ(readme.find("skipped until"), std::string::npos);
 }
