@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
         "--dt must divide the duration of the walk: the last row is at its end, t = k dt.\n"
         "Feasibility: the plan's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m sole),\n"
         "and the steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
-        "violations are warnings and go into the \"feasibility\" block of --json; --strict makes them exit 3.\n"};
+        "violations are warnings and go into the \"feasibility\" block of --json; --strict makes them exit 3.\n"
+        "(With --method preview the ZMP checked is the analytic plan's, not the preview controller's.)\n"};
     gaitkit::io::cli::setup(app, "gait-plan");
     std::string input, output = "-", json_out, method = "analytic";
     double dt = 0.005;

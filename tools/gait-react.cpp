@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
         "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n\n"
         "Feasibility: the new walk's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m\n"
         "sole), its steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
-        "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"};
+        "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"
+        "(With --method preview the ZMP checked is the analytic solution's, not the preview controller's.)\n"};
     io::cli::setup(app, "gait-react");
     std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
     std::string change, push_file, robot_file;
