@@ -110,7 +110,7 @@ std::vector<std::string> help_example(const std::string& help) {
 const char* kHelps[] = {"gait-plan",  "gait-react",     "gait-sim",       "gait-sim run",        "gait-sim sweep",
                         "gait-sim merge", "gait-fit",   "gait-fit lpf",   "gait-fit poles",      "gait-fit joint",
                         "gait-robot", "gait-robot describe", "gait-robot check", "scripts/sweep-parallel",
-                        "scripts/sweep-slurm"};
+                        "scripts/sweep-slurm", "scripts/plot-trajectory", "scripts/plot-map", "scripts/plot-fit"};
 
 std::string help_command(const std::string& h) {
   if (h.rfind("scripts/", 0) == 0) return (test::source_dir() / h).string() + " --help";
