@@ -3,6 +3,7 @@
 // output folders, the defaults in --help.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <regex>
 
@@ -45,6 +46,14 @@ TEST(EveryTool, VersionPrintsTheProjectVersion) {
     EXPECT_TRUE(std::regex_match(r.out, version)) << t << ": '" << r.out << "'";
     EXPECT_EQ(r.out.rfind(std::string(t) + " (gaitkit) ", 0), 0u) << r.out;
     EXPECT_EQ(r.err, "") << t;
+  }
+  for (const char* sub : {"gait-sim run", "gait-sim sweep", "gait-sim merge", "gait-fit lpf", "gait-fit joint", "gait-robot describe",
+                          "gait-robot check"}) {
+    const std::string name(sub, std::strchr(sub, ' '));
+    const auto r = test::run(tool(name) + std::strchr(sub, ' ') + " --version");
+    EXPECT_EQ(r.exit_code, 0) << sub << ": " << r.err;
+    EXPECT_TRUE(std::regex_match(r.out, version)) << sub << ": '" << r.out << "'";
+    EXPECT_EQ(r.out.rfind(name + " (gaitkit) ", 0), 0u) << r.out;
   }
 }
 

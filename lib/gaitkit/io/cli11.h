@@ -65,6 +65,9 @@ inline void setup(CLI::App& app, const std::string& tool) {
 /// --help or --version (printed to stdout), kExitInput after a usage error (one line
 /// "TOOL: message" on stderr).
 inline std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))  // `gait-sim run --version` too
+    if (!sub->get_option_no_throw("--version"))
+      sub->set_version_flag("--version", app.get_name() + " (gaitkit) " + version_string(), "print the version and exit");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
