@@ -108,6 +108,8 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
        "--at: t = 4 s: the change moves a ZMP point of segment 3, which was already used before t (its step has landed)"},
       {rest, "--at 6.5 --change 6:x=0.5", 2, "--at: t = 6.5 s is in the final rest segment, nothing is left to re-plan"},
       {rest, "--at 99 --push " + push_file(), 2, "--at: t = 99 s is outside the walk [0, 6.9)"},
+      {rest, "--at 2.5 --change 4:x=0.5 --dt 0.007", 2,  // (no silently shorter last interval)
+       "--dt: the sampling period 0.007 s does not divide the duration of the walk, 6.9 s (the last interval would be shorter)"},
       {rest, "--at 0.5 --push " + push_file(), 2, "--at: t = 0.5 s is in a rest segment; a reactive step needs a walking phase"},
       {rest, "--at 2.3 --push " + push_file() + " --weights 1,2", 2, "--weights: expected 3 weights (one per free step), got 2"},
       {rest, "", 2,

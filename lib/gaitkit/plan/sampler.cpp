@@ -1,6 +1,7 @@
 #include "gaitkit/plan/sampler.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/text.h"
@@ -14,7 +15,9 @@ constexpr double kGridTol = 1e-9;  // relative tolerance deciding that T is on t
 void check_sampling_period(const Plan& plan, double dt) {
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError("the sampling period must be a positive number");
   const double span = plan.t_end() - plan.t_begin();
-  const std::string dts = io::format_number(dt) + " s", spans = io::format_number(span) + " s";
+  char span_text[32];  // the sum of the phases, without its rounding noise (6.9, not 6.8999999999999995)
+  std::snprintf(span_text, sizeof span_text, "%.12g s", span);
+  const std::string dts = io::format_number(dt) + " s", spans = span_text;
   if (dt > span * (1 + kGridTol)) throw InputError("the sampling period " + dts + " is longer than the walk (" + spans + ")");
   const double ratio = span / dt;
   if (std::abs(ratio - std::round(ratio)) > kGridTol * std::max(1.0, ratio))
