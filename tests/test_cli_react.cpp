@@ -108,6 +108,8 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
        "--at: t = 4 s: the change moves a ZMP point of segment 3, which was already used before t (its step has landed)"},
       {rest, "--at 6.5 --change 6:x=0.5", 2, "--at: t = 6.5 s is in the final rest segment, nothing is left to re-plan"},
       {rest, "--at 99 --push " + push_file(), 2, "--at: t = 99 s is outside the walk [0, 6.9)"},
+      {rest, "--at 2.5 --change 4:x=0.5 --dt 0.007", 2,  // (no silently shorter last interval)
+       "--dt: the sampling period 0.007 s does not divide the duration of the walk, 6.9 s (the last interval would be shorter)"},
       {rest, "--at 0.5 --push " + push_file(), 2, "--at: t = 0.5 s is in a rest segment; a reactive step needs a walking phase"},
       {rest, "--at 2.3 --push " + push_file() + " --weights 1,2", 2, "--weights: expected 3 weights (one per free step), got 2"},
       {rest, "", 2,
@@ -119,6 +121,8 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
       {single_doc().dump(), "--weights 1,2", 2, "--weights: expected 4 weights (one per free step), got 2"},
       {single_doc().dump(), "--weights 1,x,1,1", 2, "--weights: 'x' is not a number"},
       {qp_doc({1, 2}).dump(), "", 2, "walk.json: /qp/weights: expected 4 weights (one per free step), got 2"},
+      {single_doc().dump(), "--max-deviation 0", 3,  // zero means no movement, as in gait-sim
+       "gait-react: numerical failure: infeasible bounds: no foot placement within the bounds meets the terminal condition"},
       {single_doc().dump(), "--max-deviation 0.00001", 3,
        "gait-react: numerical failure: infeasible bounds: no foot placement within the bounds meets the terminal condition"},
       {rest, "--at 2.5 --push missing.json", 2, "missing.json: cannot open file"},

@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
         "--dt must divide the duration of the walk: the last row is at its end, t = k dt.\n"
         "Feasibility: the plan's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m sole),\n"
         "and the steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
-        "violations are warnings and go into the \"feasibility\" block of --json; --strict makes them exit 3.\n"};
+        "violations are warnings and go into the \"feasibility\" block of --json; --strict makes them exit 3.\n"
+        "(With --method preview the ZMP checked is the analytic plan's, not the preview controller's.)\n"};
     gaitkit::io::cli::setup(app, "gait-plan");
     std::string input, output = "-", json_out, method = "analytic";
     double dt = 0.005;
@@ -48,8 +49,11 @@ int main(int argc, char** argv) {
     io::for_flag("--dt", [&] { plan::check_sampling_period(analytic, dt); });
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    const io::Json feasibility = sim::checked_feasibility(
-        steps, &analytic, {rob ? &*rob : nullptr, io::source_name(robot_file), max_step}, strict);
+    sim::FeasibilityOptions fopt;
+    fopt.robot = rob ? &*rob : nullptr;
+    fopt.robot_source = io::source_name(robot_file);
+    fopt.max_step = max_step;
+    const io::Json feasibility = sim::checked_feasibility(steps, &analytic, fopt, strict);
     // Outputs are committed only once everything succeeded.
     std::unique_ptr<io::OutputFile> json_file;
     if (!json_out.empty()) {

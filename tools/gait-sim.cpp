@@ -124,7 +124,10 @@ struct RunCommand {
     io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
     // the walk as given (its ideal ZMP on the robot's soles), before anything is written
     const plan::Plan ideal = plan::plan_analytic(walk);
-    const sim::FeasibilityOptions fopt{&robot, io::source_name(c.robot), max_step};
+    sim::FeasibilityOptions fopt;
+    fopt.robot = &robot;
+    fopt.robot_source = io::source_name(c.robot);
+    fopt.max_step = max_step;
     sim::Feasibility feasibility = sim::check_feasibility(walk, &ideal, fopt);
     sim::report_feasibility(feasibility, strict);
     std::optional<sim::SimPush> push;
@@ -334,8 +337,10 @@ int main(int argc, char** argv) {
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
         "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
-        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv    # and --shard 1/2 -o part-1.csv elsewhere\n"
-        "  gait-sim merge part-0.csv part-1.csv -o map.csv\n"
+        "      --onset 0:0.8:5 --shard 0/2 -q -o part-0.csv    # shard 0 of 2, here or on another machine\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --shard 1/2 -q -o part-1.csv\n"
+        "  gait-sim merge part-0.csv part-1.csv -o map.csv    # = the unsharded map\n"
         "Each command has its own --help.\n"};
     io::cli::setup(app, "gait-sim");
     app.require_subcommand(1);
