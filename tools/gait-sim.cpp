@@ -29,13 +29,7 @@ namespace {
 using namespace gaitkit;
 
 control::Poles parse_poles(const std::string& text) {
-  return io::for_flag("--poles", [&]() -> control::Poles {
-    const auto v = sim::parse_range(text);
-    if (v.size() != 3) throw InputError("expected three poles a,b,c, got '" + text + "'");
-    for (double p : v)
-      if (!(p < 0)) throw InputError("poles must be negative, got '" + text + "'");
-    return {v[0], v[1], v[2]};
-  });
+  return io::for_flag("--poles", [&] { return sim::parse_poles(text); });
 }
 
 struct Common {

@@ -78,6 +78,7 @@ void ClosedLoop::reset(Plant& plant) {
   plan_version_ = 1;
   land_ = landing_times(plan_, walk_.steps.size());
   last_replan_ = -INFINITY;
+  judge_ = true;
   lpf_ = control::LowPass(cfg_.lpf_cutoff, cfg_.dt);  // (25), ERRATA E10
   pd_ = {0, 0};
   support_segment_ = std::size_t(-1);
@@ -117,7 +118,7 @@ bool ClosedLoop::tick(Plant& plant, std::size_t k, const std::optional<SimPush>&
   log(plant, t, sink ? t_reported : t, F, sink);
   res_.ticks = k + 1;
   next_tick_ = k + 1;
-  if (judge(plant, t, k + 1 == n_ticks_)) {
+  if (judge_ && judge(plant, t, k + 1 == n_ticks_)) {
     res_.fall_time = t_reported;
     return true;
   }
@@ -137,7 +138,9 @@ SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, c
   const double push_over = push ? push->end() + cfg_.dt : 0.0;
   std::size_t next_check = 0;
   bool decided_recovered = false;
-  while (!res_.fall_time && next_tick_ < n_ticks_) {
+  const std::size_t last = options.tick_limit ? std::min(options.tick_limit, n_ticks_) : n_ticks_;
+  judge_ = options.judge;
+  while (!res_.fall_time && next_tick_ < last) {
     if (tick(plant, next_tick_, push, sink)) break;
     const std::size_t k = next_tick_;  // the next tick
     if (early && k >= next_check && double(k) * cfg_.dt >= push_over) {
@@ -220,7 +223,8 @@ void ClosedLoop::select() {
     const lipm::AxisState& id = now_.ideal.axis[a];
     now_.dis[a] = {now_.x[a] - id.x, now_.v[a] - id.v};
     now_.sel[a] = control::select(now_.dis[a](0), now_.dis[a](1), now_.p_F(a), now_.omega,
-                                  std::min(0.0, lo(a) - id.p), std::max(0.0, hi(a) - id.p));
+                                  std::min(0.0, lo(a) + cfg_.support_margin - id.p),
+                                  std::max(0.0, hi(a) - cfg_.support_margin - id.p));
     if (cfg_.strategy == Strategy::Step && now_.sel[a].side != 0) now_.sel[a].alpha = 1.0;
   }
 }

@@ -76,6 +76,9 @@ struct SimConfig {
   /// leaves the selector alpha p_dis off the bound, closed by later re-plans); true, the
   /// shift alpha e (x(T1) += alpha (x_dis - p_dis)), which puts the selector exactly on it.
   bool shift_selector = false;
+  /// The selector's bounds (28) lie this far inside the support polygon's extent on every
+  /// side, m (a safety margin; negative widens them); 0: the polygon itself.
+  double support_margin = 0;
   SensorSetup sensors;
 };
 
@@ -114,6 +117,11 @@ struct RunOptions {
   /// The decision margins of the walk as given (computed once and shared by a sweep's
   /// cells); computed on the first check when empty.
   std::shared_ptr<const DecisionMargins> margins;
+  /// Run at most this many ticks (a replay over a recorded log ends with the log); 0: all.
+  std::size_t tick_limit = 0;
+  /// Declare falls (off: a replay over a recorded log, whose motion goes on whatever the
+  /// replayed controller decides).
+  bool judge = true;
 };
 
 /// InputError unless the control period dt divides every phase of the plan (the
@@ -176,6 +184,7 @@ class ClosedLoop {
 
   // state of the run
   std::size_t next_tick_ = 0;
+  bool judge_ = true;  ///< RunOptions::judge of the run
   std::optional<io::TimeGrid> grid_;  ///< reported times (k dt at dt's precision)
   plan::Footsteps walk_;
   plan::Plan plan_;

@@ -102,14 +102,22 @@ const LogColumn* log_column_of_signal(const std::string& signal) {
   return nullptr;
 }
 
-void write_log_row(io::CsvWriter& w, const Tick& t) {
-  for (const auto& c : log_columns()) {
-    switch (c.kind) {
-      case Kind::Number: w.num(c.number(t)); break;
-      case Kind::Integer: w.integer(c.integer(t)); break;
-      case Kind::Phase: w.text(plan::to_string(t.phase)); break;
-    }
+const LogColumn* log_column_named(const std::string& name) {
+  for (const auto& c : log_columns())
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+void write_log_cell(io::CsvWriter& w, const LogColumn& c, const Tick& t) {
+  switch (c.kind) {
+    case Kind::Number: w.num(c.number(t)); break;
+    case Kind::Integer: w.integer(c.integer(t)); break;
+    case Kind::Phase: w.text(plan::to_string(t.phase)); break;
   }
+}
+
+void write_log_row(io::CsvWriter& w, const Tick& t) {
+  for (const auto& c : log_columns()) write_log_cell(w, c, t);
   w.end_row();
 }
 
@@ -126,7 +134,11 @@ io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, c
             {"lpf_cutoff_radps", cfg.lpf_cutoff},
             {"strategy", to_string(cfg.strategy)},
             {"lock_s", cfg.lock},
-            {"window", cfg.window}}},
+            {"window", cfg.window},
+            {"max_deviation_m", cfg.max_deviation ? io::Json(*cfg.max_deviation) : io::Json(nullptr)},
+            {"replan_period_s", cfg.replan_period},
+            {"shift_selector", cfg.shift_selector},
+            {"support_margin_m", cfg.support_margin}}},
           {"push", push ? sim_push_to_json(*push) : io::Json(nullptr)}};
 }
 

@@ -37,6 +37,10 @@ const std::string& log_header();
 const LogColumn* log_column_of_signal(const std::string& signal);
 /// One row per tick, numbers in round-trip precision.
 void write_log_row(io::CsvWriter& w, const Tick& t);
+/// One cell of a row: column c of tick t (a row of chosen columns: gait-log's timeline).
+void write_log_cell(io::CsvWriter& w, const LogColumn& c, const Tick& t);
+/// The column named `name`, or nullptr.
+const LogColumn* log_column_named(const std::string& name);
 
 /// The sidecar LOG.meta.json: what is needed to interpret the log (robot, walk with the
 /// blocks of its document that gaitkit does not interpret, sensor setup, dt, controller

@@ -57,6 +57,14 @@ std::vector<double> parse_range(const std::string& text) {
   return out;
 }
 
+control::Poles parse_poles(const std::string& text) {
+  const auto v = parse_range(text);
+  if (v.size() != 3) throw InputError("expected three poles a,b,c, got '" + text + "'");
+  for (double p : v)
+    if (!(p < 0)) throw InputError("poles must be negative, got '" + text + "'");
+  return {v[0], v[1], v[2]};
+}
+
 std::size_t sweep_size(const SweepAxes& a) {
   return a.impulse.size() * a.onset.size() * a.direction_deg.size() * a.duration.size() *
          std::max<std::size_t>(1, a.lpf_cutoff.size()) * std::max<std::size_t>(1, a.poles.size()) * a.strategy.size();

@@ -50,6 +50,9 @@ struct SweepCell {
 /// Linearly spaced values "a:b:n" (n >= 1) or a comma list (InputError otherwise).
 std::vector<double> parse_range(const std::string& text);
 
+/// Three negative feedback poles "a,b,c" (InputError otherwise).
+control::Poles parse_poles(const std::string& text);
+
 /// Start of the single support on step `step` of the plan, which sweep onsets are relative
 /// to (InputError when the walk has none).
 double reference_onset(const plan::Plan& plan, int step);
