@@ -125,6 +125,30 @@ bool quiet_window_std(const Axes& f, const NoiseLevel& L, const std::vector<bool
   return true;
 }
 
+// A gradual edge (a half-sine's): the change point lies where the force has risen by about
+// nu; the line fitted to the force over the edge's first `len` samples after it (step = +1,
+// the onset) or before it (step = -1, the end), extrapolated to zero, moves it to where the
+// rise began, by at most `len` samples and not past `limit`. A steep edge (a rectangle's:
+// the line starts near the push's mean level) is left alone.
+template <class U>
+std::size_t extrapolated_edge(const U& u, std::size_t tau, int step, std::size_t len, std::size_t limit, double level,
+                              double sigma_u) {
+  double sj = 0, su = 0, sjj = 0, sju = 0;
+  for (std::size_t j = 0; j < len; ++j) {
+    const double v = u(step > 0 ? tau + j : tau - j);
+    sj += double(j), su += v, sjj += double(j * j), sju += double(j) * v;
+  }
+  const double nl = double(len), var = sjj - sj * sj / nl;
+  if (!(var > 0)) return tau;
+  const double b = (sju - sj * su / nl) / var, a = (su - b * sj) / nl;
+  if (!(b > 2 * sigma_u / std::sqrt(var)) || !(a > 0) || !(a < 0.5 * level)) return tau;
+  double sse = 0;  // a ramp, not a step the change point came early to (its residual is the step's)
+  for (std::size_t j = 0; j < len; ++j) sse += sq(u(step > 0 ? tau + j : tau - j) - a - b * double(j));
+  if (!(std::sqrt(sse / nl) < 1.5 * sigma_u)) return tau;
+  const std::size_t back = std::min<std::size_t>(len, std::size_t(a / b));
+  return step > 0 ? std::max(limit, tau >= back ? tau - back : 0) : std::min(limit, tau + back);
+}
+
 }  // namespace
 
 Detection detect_pushes(const std::vector<double>& t, const std::vector<double>& series, int stride,
@@ -197,6 +221,19 @@ Detection detect_pushes(const std::vector<double>& t, const std::vector<double>&
       acc += u(k) - nu;
       if (acc > best) best = acc, p.last = k;
     }
+    std::size_t extrapolated = 0;  // samples the onset moved back
+    {
+      double level = 0;
+      for (std::size_t k = p.first; k <= p.last; ++k) level += u(k);
+      level /= double(p.last - p.first + 1);
+      const std::size_t len = std::clamp<std::size_t>((p.last - p.first + 1) / 4, 3, std::size_t(std::llround(0.05 / dt)) + 3);
+      if (p.last >= p.first + 2 * len) {
+        const std::size_t first = extrapolated_edge(u, p.first, +1, len, lo_limit, level, nu);
+        p.last = extrapolated_edge(u, p.last, -1, len, hi_limit, level, nu);
+        extrapolated = p.first - first;
+        p.first = first;
+      }
+    }
     for (std::size_t k = p.first; k <= p.last; ++k) {
       for (int a = 0; a < 2; ++a) p.impulse[a] += (f[a][k] - L.baseline[a]) * w[k];
       p.peak = std::max(p.peak, m[k]);
@@ -226,7 +263,8 @@ Detection detect_pushes(const std::vector<double>& t, const std::vector<double>&
     // the change point's own scatter (the quiet side's random walk against the drift nu:
     // (sigma_u / nu)^2 samples) and the edge's rise through the noise
     const double cusum = dt * sq(sigma_u / nu), rise = slope > 0 ? sigma_sp / slope : 0.0;
-    p.onset_std = std::max(dt / std::sqrt(12.0), std::hypot(cusum, rise));
+    // an extrapolated edge: its shape is not known, half the extrapolation counted
+    p.onset_std = std::max(dt / std::sqrt(12.0), std::hypot(cusum, rise, 0.5 * double(extrapolated) * dt));
     d.pushes.push_back(p);
   }
   return d;

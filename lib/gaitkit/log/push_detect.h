@@ -15,9 +15,12 @@
 // 3. Characterisation on the raw series (no smoothing bias). Direction d of the event's
 //    summed force; u_k = d . (f_k - b); onset = the change point tau maximising
 //    sum_{k=tau}^{peak} (u_k - nu) (peak: the sample of the largest m, inside the push),
-//    end likewise after the peak (a CUSUM with drift nu = sigma_u, the per-sample noise along d: a rectangle's
-//    onset within about a sample, a half-sine's once it exceeds sigma_u). Impulse J = sum (f_k - b) dt_k over [onset, end] (the force held over each
-//    period, as the controller samples it); peak = max m over it; direction = atan2(J_y, J_x).
+//    end likewise after the peak (a CUSUM with drift nu = sigma_u, the per-sample noise
+//    along d: a rectangle's onset within about a sample). A gradual edge (a half-sine's,
+//    crossing nu only after it began) is extrapolated back to zero along the line fitted
+//    to its first samples. Impulse J = sum (f_k - b) dt_k over [onset, end] (the force
+//    held over each period, as the controller samples it); peak = max m over it;
+//    direction = atan2(J_y, J_x).
 // 4. Uncertainty from the noise: sigma_J per axis = std of the sums of equally long quiet
 //    windows (correlated noise counted; white-noise formula sigma_f sqrt(sum dt_k^2) when
 //    the log has fewer than 8 such windows), sigma_|J| and sigma_direction by first-order
