@@ -176,15 +176,15 @@ struct ReplayCommand {
 int main(int argc, char** argv) {
   return io::run_tool("gait-log", [&]() -> int {
     CLI::App app{
-        "gait-log: push analysis of recorded experiments: where the pushes were, how strong, from which\n"
-        "direction, at which point of the step cycle (from the raw F_ext (24) rebuilt from the ankle wrenches\n"
-        "and the IMU, never a ground-truth column); what the estimator and the selector made of them, or would\n"
-        "have with other parameters; each push as a simulation document.\n\n"
         "Examples:\n"
         "  gait-sim run data/plans/straight.json --robot data/robots/robot.json --push data/pushes/forward.json \\\n"
         "      --force-noise 3 --imu-noise 0.05 -o log.csv --summary summary.json\n"
         "  gait-log pushes log.csv -o pushes.json --as-push pushes\n"
-        "  gait-log replay log.csv --lpf-cutoff 10 -o timeline.csv --summary replay.json\n"
+        "  gait-log replay log.csv --lpf-cutoff 10 -o timeline.csv --summary replay.json\n\n"
+        "gait-log: push analysis of recorded experiments: where the pushes were, how strong, from which\n"
+        "direction, at which point of the step cycle (from the raw F_ext (24) rebuilt from the ankle wrenches\n"
+        "and the IMU, never a ground-truth column); what the estimator and the selector made of them, or would\n"
+        "have with other parameters; each push as a simulation document for gait-sim run --push.\n"
         "Logs: gait-sim CSVs (robot and walk from the sidecar LOG.meta.json) or any CSV with --map\n"
         "(signal=column[:unit][*scale],... or a gaitkit.logmap/1 file) and --robot, --walk.\n"
         "Each command has its own --help.\n"};
