@@ -212,23 +212,15 @@ io::Json replay_summary_json(const Replay& r, const fit::Log& log, const ReplayS
   compare("pdis_max_abs_m", {{S::pdis_x, 0}, {S::pdis_y, 1}}, [](const sim::Tick& t, int a) { return t.p_dis[a]; });
   compare("xdis_max_abs_m", {{S::xdis_x, 0}, {S::xdis_y, 1}}, [](const sim::Tick& t, int a) { return t.x_dis[a]; });
   compare("zmp_cmd_max_abs_m", {{S::zmp_cmd_x, 0}, {S::zmp_cmd_y, 1}}, [](const sim::Tick& t, int a) { return t.p_cmd[a]; });
+  io::Json parameters = sim::controller_json(c, r.result.poles);
+  parameters["dt_s"] = c.dt;
+  parameters["robot"] = log.robot_source;
+  parameters["walk"] = log.walk_source;
   return {{"schema", "gaitkit.replay/1"},
           {"source", log.source},
           {"rows", r.rows},
           {"rows_replayed", r.rows_replayed},
-          {"parameters",
-           {{"dt_s", c.dt},
-            {"lpf_cutoff_radps", c.lpf_cutoff},
-            {"poles", sim::poles_json(r.result.poles)},
-            {"strategy", sim::to_string(c.strategy)},
-            {"lock_s", c.lock},
-            {"window", c.window},
-            {"max_deviation_m", c.max_deviation ? io::Json(*c.max_deviation) : io::Json(nullptr)},
-            {"replan_period_s", c.replan_period},
-            {"shift_selector", c.shift_selector},
-            {"support_margin_m", c.support_margin},
-            {"robot", log.robot_source},
-            {"walk", log.walk_source}}},
+          {"parameters", parameters},
           {"parameters_from", setup.from},
           {"out_of_bounds", {{"first_s", first_out ? io::Json(*first_out) : io::Json(nullptr)}, {"ticks", out_ticks}}},
           {"first_step_s", r.decisions.empty() ? io::Json(nullptr) : io::Json(r.decisions.front().t)},

@@ -129,16 +129,7 @@ io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, c
           {"robot", robot::robot_to_json(robot)},
           {"walk", plan::footsteps_to_json(walk, walk_extra)},
           {"sensors", sensors_json(cfg.sensors)},
-          {"controller",
-           {{"poles", poles_json(r.poles)},
-            {"lpf_cutoff_radps", cfg.lpf_cutoff},
-            {"strategy", to_string(cfg.strategy)},
-            {"lock_s", cfg.lock},
-            {"window", cfg.window},
-            {"max_deviation_m", cfg.max_deviation ? io::Json(*cfg.max_deviation) : io::Json(nullptr)},
-            {"replan_period_s", cfg.replan_period},
-            {"shift_selector", cfg.shift_selector},
-            {"support_margin_m", cfg.support_margin}}},
+          {"controller", controller_json(cfg, r.poles)},
           {"push", push ? sim_push_to_json(*push) : io::Json(nullptr)}};
 }
 

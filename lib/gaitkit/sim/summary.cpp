@@ -26,6 +26,18 @@ io::Json sensors_json(const SensorSetup& s) {
           {"seed", s.seed}};
 }
 
+io::Json controller_json(const SimConfig& cfg, const control::Poles& poles) {
+  return {{"poles", poles_json(poles)},
+          {"lpf_cutoff_radps", cfg.lpf_cutoff},
+          {"strategy", to_string(cfg.strategy)},
+          {"lock_s", cfg.lock},
+          {"window", cfg.window},
+          {"max_deviation_m", cfg.max_deviation ? io::Json(*cfg.max_deviation) : io::Json(nullptr)},
+          {"replan_period_s", cfg.replan_period},
+          {"shift_selector", cfg.shift_selector},
+          {"support_margin_m", cfg.support_margin}};
+}
+
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push) {
   io::Json mods = io::Json::array();

@@ -21,6 +21,11 @@ io::Json noise_json(const ChannelNoise& n, const std::string& unit);
 /// {"force", "torque", "imu", "seed"}: the sensor noise of a run (sidecar, sweep fingerprint).
 io::Json sensors_json(const SensorSetup& s);
 
+/// The controller parameters of a run (the sidecar's "controller" block, which gait-log
+/// replay reads back): poles, lpf_cutoff_radps, strategy, lock_s, window, max_deviation_m,
+/// replan_period_s, shift_selector, support_margin_m.
+io::Json controller_json(const SimConfig& cfg, const control::Poles& poles);
+
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
                          const std::optional<SimPush>& push);
 
