@@ -44,6 +44,14 @@ io::Json push_json(const LogPush& lp, std::size_t index) {
             {"impulse_from", p.white_noise_std ? "white-noise formula" : "quiet windows of the log"}}}};
 }
 
+// A CSV field: quoted (RFC 4180) when it holds a delimiter, a quote or a line break.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace
 
 LogPushes analyse_pushes(const fit::Log& log, const DetectorOptions& opt) {
@@ -125,7 +133,7 @@ void write_pushes_csv(io::CsvWriter& csv, const LogPushes& log) {
   for (std::size_t i = 0; i < log.pushes.size(); ++i) {
     const LogPush& lp = log.pushes[i];
     const DetectedPush& p = lp.force;
-    csv.text(log.source).integer((long long)i).num(p.onset).num(p.end).num(p.end - p.onset).num(p.impulse_norm);
+    csv.text(csv_field(log.source)).integer((long long)i).num(p.onset).num(p.end).num(p.end - p.onset).num(p.impulse_norm);
     csv.num(p.impulse[0]).num(p.impulse[1]).num(p.peak).num(p.direction * kDeg).num(lp.height);
     if (lp.cycle) {
       csv.text(plan::to_string(lp.cycle->phase)).num(lp.cycle->phase_fraction);
