@@ -229,6 +229,7 @@ int main(int argc, char** argv) {
     const fit::FitOptions opt = options(a, kind);
     const std::vector<fit::Log> data = read_logs(a, opt.common.progress);
     const fit::FitResult res = fit::fit(kind, data, opt);
+    for (const std::string& w : res.warnings) std::fprintf(stderr, "gait-fit: note: %s\n", w.c_str());
 
     io::OutputFile doc(a.out);
     doc.write(fit::fit_to_json(res, opt).dump(2) + "\n");

@@ -3,6 +3,7 @@
 // fitted so that the simulated ZMP command / measured ZMP / COG matches the logs.
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "gaitkit/fit/engine.h"
 #include "gaitkit/fit/problems.h"
@@ -161,12 +162,20 @@ JointModel joint_model(const Log& log, const LogContext& ctx, const JointTargets
     m.vdis.assign(vd.begin() + long(2 * b), vd.begin() + long(2 * w.end));
   }
   if (!starts_with_controller) initial_states(log, ctx, raw, b, w.end, m);
+  m.zmp_realised = tg.zmp;
+  if (tg.zmp || tg.com) {  // what the robot realised: the command saturated to its support
+    SupportTrack st = support_track(log);
+    if (!st.polygons.empty()) {
+      m.support = std::move(st.polygons);
+      m.support_of.assign(st.of_tick.begin() + long(b), st.of_tick.begin() + long(w.end));
+    }
+  }
   return m;
 }
 
 ZmpSource zmp_source_of(const Log& log, ZmpSource want) {
   if (want != ZmpSource::Auto) return want;
-  return log.walk && log.has(Sig::rf_tx) ? ZmpSource::Wrenches : ZmpSource::Log;
+  return log.contact_walk() && log.has(Sig::rf_tx) ? ZmpSource::Wrenches : ZmpSource::Log;
 }
 
 void name_channels(FitResult& res, const JointTargets& tg) {
@@ -175,12 +184,28 @@ void name_channels(FitResult& res, const JointTargets& tg) {
   if (tg.com) res.channels.push_back({"com_x", "m"}), res.channels.push_back({"com_y", "m"});
   res.joint_mode = tg.com ? "closed-loop" : "replay";
   if (tg.com)
-    res.notes.push_back("closed loop: the LIPM is driven by the commanded ZMP (support-polygon saturation is not modelled) "
-                        "and the raw force estimate (24); the COG residuals are autocorrelated, so the standard "
-                        "deviations assume more independent samples than there are");
-  if (tg.zmp)
-    res.notes.push_back("measured-ZMP target: the realised ZMP equals the command only while it stays inside the support "
-                        "polygon (saturation is not modelled)");
+    res.notes.push_back("closed loop: the LIPM is driven by the commanded ZMP saturated to the support polygon and by the "
+                        "raw force estimate (24); the COG residuals are autocorrelated");
+}
+
+// What the model knows of the contacts of a log (a note per log).
+void note_contacts(const Log& log, const JointTargets& tg, const JointModel& m, std::vector<std::string>& notes,
+                   std::vector<std::string>& warnings) {
+  if (!(tg.zmp || tg.com)) return;
+  if (m.support.empty()) {
+    notes.push_back(log.source + ": no walk (or no robot): the saturation of the ZMP to the support polygon is not "
+                    "modelled; fit a window where the command stays inside the soles (--time-window)");
+    return;
+  }
+  if (log.executed_walk) {
+    std::ostringstream o;
+    o << log.source << ": realised ZMP = command saturated to the support of the executed walk (" << log.replan_times.size()
+      << " re-plans)";
+    notes.push_back(o.str());
+  } else {
+    notes.push_back(log.source + ": " + kNoExecutedWalk);
+    warnings.push_back(notes.back());
+  }
 }
 
 }  // namespace
@@ -206,8 +231,9 @@ FitResult fit_joint(const std::vector<Log>& logs, const CommonOptions& common, c
       throw InputError(log.source + ": the logs of one joint fit must have the same targets (the logs' default "
                        "targets differ: choose the targets)");
     const ZmpSource zsrc = zmp_source_of(log, opt.zmp_source);
-    if (tg.zmp) res.notes.push_back(log.source + ": measured ZMP " + (zsrc == ZmpSource::Wrenches ? "computed from the ankle wrenches with the walk's contacts" : "read from the log"));
+    if (tg.zmp) res.notes.push_back(log.source + ": measured ZMP " + (zsrc == ZmpSource::Wrenches ? "computed from the ankle wrenches with the contacts of the executed walk" : "read from the log"));
     JointModel m = joint_model(log, ctx, tg, raw, win, fb, opt);
+    note_contacts(log, tg, m, res.notes, res.warnings);
     std::vector<double> meas = joint_measured(log, tg, zsrc, m.closed_loop ? win.begin : 0, m), times;
     for (std::size_t k = m.out_begin; k < m.n; ++k) times.push_back(log.t(k + (m.closed_loop ? win.begin : 0)));
     gains.push_back(m.gain);

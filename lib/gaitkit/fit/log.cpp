@@ -369,6 +369,18 @@ void read_sidecar(const std::string& path, Log& log) {
         io::parse_document(root["walk"].json().dump(), doc.source + " (walk)", "footsteps"));
     log.walk_source = path;
   }
+  if (root.has("executed")) {
+    const io::Node ex = root["executed"];
+    if (!ex.is_object()) ex.fail("expected an object {\"walk\": ..., \"replan_times_s\": [...]}");
+    if (ex.has("walk"))
+      log.executed_walk = plan::footsteps_from_document(
+          io::parse_document(ex["walk"].json().dump(), doc.source + " (executed walk)", "footsteps"));
+    if (ex.has("replan_times_s")) {
+      const io::Node times = ex["replan_times_s"];
+      if (!times.is_array()) times.fail("expected an array of times in s");
+      for (std::size_t i = 0; i < times.size(); ++i) log.replan_times.push_back(times[i].number());
+    }
+  }
 }
 
 Log read_log(const std::string& path, const ReadOptions& opt) {
@@ -383,7 +395,7 @@ Log read_log(const std::string& path, const ReadOptions& opt) {
 }
 
 Log log_from_ticks(const std::vector<sim::Tick>& ticks, const robot::Robot& robot, const plan::Footsteps& walk,
-                   const std::string& source) {
+                   const std::string& source, const plan::Footsteps* executed, const std::vector<double>& replan_times) {
   Log log;
   log.source = source;
   log.rows = ticks.size();
@@ -401,6 +413,7 @@ Log log_from_ticks(const std::vector<sim::Tick>& ticks, const robot::Robot& robo
   log.robot = robot;
   log.walk = walk;
   log.robot_source = log.walk_source = "memory";
+  if (executed) log.executed_walk = *executed, log.replan_times = replan_times;
   return log;
 }
 

@@ -17,8 +17,10 @@
 //   "log.csv: line 58 (data row 57), column 'com_x_m' (signal com_x): not a finite number: 'nan'".
 // Time must be strictly increasing (checked on reading, same message form).
 //
-// The sidecar (gait-sim's LOG.meta.json, "gaitkit.simlog/1") is read for "robot" and
-// "walk" only; its "controller" block (the parameters gait-fit estimates) is never read.
+// The sidecar (gait-sim's LOG.meta.json, "gaitkit.simlog/1") is read for "robot", "walk"
+// and "executed" (the walk as executed, with every reactive step, and the re-plan times:
+// sim::execution_json) only; its "controller" block (the parameters gait-fit estimates)
+// is never read.
 #include <array>
 #include <optional>
 #include <string>
@@ -88,6 +90,12 @@ LogMap map_from_document(const io::Document& doc);
 /// A file name (gaitkit.logmap/1) or the inline form, told apart by '='.
 LogMap load_map(const std::string& file_or_inline);
 
+/// Why the contacts of a log may be wrong: it does not say which walk was executed.
+inline constexpr const char* kNoExecutedWalk =
+    "the log does not say which walk was executed (no \"executed\" block in its sidecar, e.g. a user's log): "
+    "the contacts of the given walk are assumed; after a reactive step the measured ZMP and its saturation are "
+    "then wrong (give the executed walk with --walk, or log with gait-sim)";
+
 struct Log {
   std::string source;                ///< file name for messages
   std::size_t rows = 0;
@@ -100,6 +108,13 @@ struct Log {
   std::optional<robot::Robot> robot;
   std::optional<plan::Footsteps> walk;
   std::string robot_source, walk_source;  ///< "sidecar", a file name, or ""
+  /// The walk as executed (the sidecar's "executed" block): the contacts of every tick
+  /// after reactive steps; empty when the log does not say (a user's log, an older sidecar).
+  std::optional<plan::Footsteps> executed_walk;
+  std::vector<double> replan_times;  ///< s (the executed block's), empty without one
+
+  /// The walk whose contacts the robot had: the executed one when known, else the planned.
+  const std::optional<plan::Footsteps>& contact_walk() const { return executed_walk ? executed_walk : walk; }
 
   bool has(Sig s) const { return !data[static_cast<int>(s)].empty(); }
   /// The values of a signal; InputError when missing or not finite ("needed by `who`").
@@ -130,8 +145,10 @@ void read_sidecar(const std::string& path, Log& log);
 
 /// A log built in memory from simulator ticks (tests, benchmarks): the same signals
 /// gait-sim's CSV carries.
+/// `executed`: the walk the run executed (SimResult::final_walk) and its re-plan times.
 Log log_from_ticks(const std::vector<sim::Tick>& ticks, const robot::Robot& robot, const plan::Footsteps& walk,
-                   const std::string& source = "<ticks>");
+                   const std::string& source = "<ticks>", const plan::Footsteps* executed = nullptr,
+                   const std::vector<double>& replan_times = {});
 
 /// Writes a log (the signals present) as CSV with the gait-sim column names of the
 /// canonical signals: for tests of the reader.

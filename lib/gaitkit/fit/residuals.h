@@ -33,18 +33,34 @@
 //   replay:      xd, vd are the logged disturbance (COG estimate - ideal);
 //   closed loop: xd, vd come from the simulated COG, x_{k+1} = LIPM exact step over
 //                [t_k, t_{k+1}) with the ZMP ramping from p_cmd,k with the slope of the
-//                ideal ZMP + u_k (first-order hold, as gait-sim's plant; no saturation:
-//                not modelled) and the raw force estimate held, x'' = w^2 (x - p) + F / M; optionally
+//                ideal ZMP + u_k (first-order hold, as gait-sim's plant; saturated: the
+//                constant projection on the support) and the raw force estimate held, x'' = w^2 (x - p) + F / M; optionally
 //                restarted from the logged COG state every reset_every ticks (multiple
 //                shooting: the sensor noise in u makes a free simulation drift).
-// Predicted: the ZMP command (compared with the logged command, or with the measured ZMP
-// `zmp_lag` ticks later) and/or the simulated COG.
+// Saturation: the robot realises the command projected on the support polygon of the feet
+// in contact (the closed loop's plant, sim/lipm_plant.cpp), p_real,k = S_k(p_cmd,k); the
+// controller never sees it (pd integrates on). With the polygons given, the measured ZMP
+// is predicted as p_real (and the closed-loop plant is driven by it); S_k is applied as
+// the affine map of its feature at the value (identity, edge, vertex), so the Jacobian
+// is exact away from the kinks.
+// Predicted: the ZMP command (compared with the logged command), the realised ZMP
+// (compared with the measured ZMP `zmp_lag` ticks later) and/or the simulated COG.
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
+#include "gaitkit/sim/support.h"
+
 namespace gaitkit::fit {
+
+/// The value of a scalar of a model: itself (double) or the value part of an autodiff Jet.
+template <typename T>
+double value_of(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) return double(x);
+  else return x.a;
+}
 
 enum class PoleShape { Real, Complex };
 
@@ -237,6 +253,13 @@ struct JointModel {
   std::size_t reset_every = 0;
   std::vector<double> com_log;
 
+  /// The measured-ZMP target: the prediction is the realised ZMP (saturated), not the command.
+  bool zmp_realised = false;
+  /// Saturation (sim/support.h): the support polygons and the polygon of each tick (n);
+  /// empty: the command is realised as it is.
+  std::vector<sim::Polygon> support;
+  std::vector<std::size_t> support_of;
+
   int per_tick() const { return (predict_zmp ? 2 : 0) + (predict_com ? 2 : 0); }
   std::size_t size() const { return (n - out_begin) * std::size_t(per_tick()); }
   /// theta = [log g, pole parameters (3)]; pred per tick: [p_cmd x, y][, com x, y].
@@ -264,7 +287,9 @@ struct JointModel {
       const T pf[2] = {pr.cx * y[0] + pr.cxz * y[2], pr.cy * y[1] + pr.cyz * y[2]};
       const bool emit = t >= out_begin;
       T* out = pred + (emit ? t - out_begin : 0) * std::size_t(P);
-      for (int ax = 0; ax < 2; ++ax) {
+      const double h = t + 1 < n ? dt[t + 1] : dt[t];  // the tick's period
+      std::array<T, 2> p_cmd, uu;
+      for (int ax = 0; ax < 2; ++ax) {  // the controller: estimator, feedback
         const std::size_t i = 2 * t + std::size_t(ax);
         T xd, vd;
         if (closed_loop) {
@@ -274,33 +299,37 @@ struct JointModel {
           xd = T(xdis[i]);
           vd = T(vdis[i]);
         }
-        const double h = t + 1 < n ? dt[t + 1] : dt[t];  // the tick's period
         const T z = pd[ax] + pf[ax];
-        const T uu = k[0] * xd + k[1] * vd + k[2] * z;
-        T p_cmd;
+        uu[ax] = k[0] * xd + k[1] * vd + k[2] * z;
         if (cmd_before_update) {
-          p_cmd = ideal_p[i] + pd[ax];
-          pd[ax] += h * uu;
+          p_cmd[ax] = ideal_p[i] + pd[ax];
+          pd[ax] += h * uu[ax];
         } else {
-          pd[ax] += h * uu;
-          p_cmd = ideal_p[i] + pd[ax];
+          pd[ax] += h * uu[ax];
+          p_cmd[ax] = ideal_p[i] + pd[ax];
         }
+      }
+      const std::array<T, 2> p_real = realised(t, p_cmd);
+      const std::array<T, 2>& shown = zmp_realised ? p_real : p_cmd;
+      for (int ax = 0; ax < 2; ++ax) {
+        const std::size_t i = 2 * t + std::size_t(ax);
         int o = 0;
         if (predict_zmp) {
           if (lag == 0) {
-            if (emit) out[o + ax] = p_cmd;
+            if (emit) out[o + ax] = shown[ax];
           } else {
             T& slot = hist[2 * (t % lag) + std::size_t(ax)];
             if (emit) out[o + ax] = slot;
-            slot = p_cmd;
+            slot = shown[ax];
           }
           o += 2;
         }
         if (predict_com && emit) out[o + ax] = x[ax];
         if (closed_loop) {  // plant over [t_k, t_{k+1}): exact, F held, the ZMP ramping (first-order hold)
           const double w = omega[t];
-          const T q = p_cmd - ut[ax] / (mass * w * w);
-          const T qdot = ideal_pdot[i] + (cmd_before_update ? uu : T(0));
+          const bool saturated = std::abs(value_of(p_real[ax]) - value_of(p_cmd[ax])) > 1e-12;  // as the plant
+          const T q = p_real[ax] - ut[ax] / (mass * w * w);
+          const T qdot = saturated ? T(0) : ideal_pdot[i] + (cmd_before_update ? uu[ax] : T(0));
           const T e = x[ax] - q, f = v[ax] - qdot;
           const T xn = q + qdot * h + e * lipm_c[t] + f / w * lipm_s[t];
           v[ax] = qdot + e * w * lipm_s[t] + f * lipm_c[t];
@@ -308,6 +337,15 @@ struct JointModel {
         }
       }
     }
+  }
+
+  /// The ZMP realised over [t_k, t_{k+1}) for the command p: saturated to the support of
+  /// tick k (sim::Polygon::projection_at, the plant's saturation) when one is given.
+  template <typename T>
+  std::array<T, 2> realised(std::size_t t, const std::array<T, 2>& p) const {
+    if (support.empty()) return p;
+    const sim::Affine2 m = support[support_of[t]].projection_at({value_of(p[0]), value_of(p[1])});
+    return {m.A(0, 0) * p[0] + m.A(0, 1) * p[1] + m.b(0), m.A(1, 0) * p[0] + m.A(1, 1) * p[1] + m.b(1)};
   }
 };
 

@@ -69,6 +69,7 @@ struct FitResult {
   double std_inflation = 1;            ///< AR(1) correction applied to the stds (1: none)
   std::vector<double> start_costs;     ///< stage-1 cost of every start
   std::vector<std::string> notes;      ///< why something is not identified, assumptions
+  std::vector<std::string> warnings;   ///< what the user must know (also in notes): gait-fit prints them on stderr
   Loss loss;
   std::string joint_mode;              ///< "replay" or "closed-loop"
 };

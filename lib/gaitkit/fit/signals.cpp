@@ -70,8 +70,17 @@ std::vector<double> raw_external_force(const Log& log, const LogContext& ctx, co
   return u;
 }
 
+namespace {
+// The segment of the plan at each tick of the log.
+std::vector<std::size_t> segments_of_ticks(const plan::Plan& p, const std::vector<double>& t) {
+  std::vector<std::size_t> s(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) s[k] = p.segment_at(std::clamp(t[k], p.t_begin(), p.t_end()));
+  return s;
+}
+}  // namespace
+
 std::vector<double> measured_zmp(const Log& log, const std::string& who) {
-  if (!log.walk || !log.robot)
+  if (!log.contact_walk() || !log.robot)
     throw InputError(log.source + ": the measured ZMP from the ankle wrenches needs the walk (the foot positions) and "
                      "the robot, which the log does not have; or read the measured ZMP from the log (signals zmp_x, "
                      "zmp_y) instead");
@@ -81,12 +90,12 @@ std::vector<double> measured_zmp(const Log& log, const std::string& who) {
   std::array<std::array<const std::vector<double>*, 5>, 2> w{};
   for (int sd = 0; sd < 2; ++sd)
     for (int i = 0; i < 5; ++i) w[sd][i] = &log.require(need[sd][i], who + " (the measured ZMP from the ankle wrenches)");
-  const plan::Footsteps& walk = *log.walk;
+  const plan::Footsteps& walk = *log.contact_walk();
   const plan::Plan p = plan::plan_analytic(walk);
-  const auto& t = log[Sig::time];
+  const std::vector<std::size_t> segs = segments_of_ticks(p, log[Sig::time]);
   std::vector<double> z(2 * log.rows);
   for (std::size_t k = 0; k < log.rows; ++k) {
-    const std::size_t si = p.segment_at(std::clamp(t[k], p.t_begin(), p.t_end()));
+    const std::size_t si = segs[k];
     const plan::Segment& seg = p.segments()[si];
     const auto on = sim::feet_by_side(walk, sim::feet_in_contact(seg, si, walk.steps.size()));
     std::array<sim::Wrench, 2> wrench;
@@ -106,6 +115,18 @@ std::vector<double> measured_zmp(const Log& log, const std::string& who) {
     }
   }
   return z;
+}
+
+SupportTrack support_track(const Log& log) {
+  SupportTrack s;
+  if (!log.contact_walk() || !log.robot) return s;
+  const plan::Footsteps& walk = *log.contact_walk();
+  const plan::Plan p = plan::plan_analytic(walk);
+  for (std::size_t i = 0; i < p.segments().size(); ++i)
+    s.polygons.push_back(
+        sim::support_polygon(*log.robot, walk, sim::feet_in_contact(p.segments()[i], i, walk.steps.size())));
+  s.of_tick = segments_of_ticks(p, log[Sig::time]);
+  return s;
 }
 
 double median(std::vector<double> v) {

@@ -13,6 +13,7 @@
 #include "gaitkit/fit/options.h"
 #include "gaitkit/fit/residuals.h"
 #include "gaitkit/fit/result.h"
+#include "gaitkit/sim/support.h"
 
 namespace gaitkit::fit {
 
@@ -37,11 +38,21 @@ LogContext log_context(const Log& log, const std::string& who);
 /// The raw F_ext (24), ERRATA E10, rebuilt from the logged sensors (n x 3).
 std::vector<double> raw_external_force(const Log& log, const LogContext& ctx, const std::string& who);
 /// The measured ZMP (n x 2) from the ankle wrenches (sim::measured_zmp, Kajita et al.
-/// Sec. 3.3), counting only the feet the walk's plan has on the ground (sim::feet_in_contact:
+/// Sec. 3.3), counting only the feet the walk has on the ground (sim::feet_in_contact:
 /// an unloaded foot only adds sensor noise times its lever arm); the previous sample's
 /// value (0 at the first) when no foot in contact is loaded. The foot positions are the
-/// walk's (not valid after re-planning).
+/// executed walk's (Log::contact_walk: the planned walk when the log does not say).
 std::vector<double> measured_zmp(const Log& log, const std::string& who);
+
+/// The support of every tick, as the closed loop's plant saturates the ZMP command to it:
+/// the hull of the soles of the feet in contact (sim::support_polygon of the contact walk,
+/// one polygon per segment of its plan) and the polygon of each tick.
+struct SupportTrack {
+  std::vector<sim::Polygon> polygons;
+  std::vector<std::size_t> of_tick;
+};
+/// Empty (no polygon) when the log has no walk or no robot.
+SupportTrack support_track(const Log& log);
 
 struct PushDetection {
   bool detected = false;

@@ -250,6 +250,7 @@ void ClosedLoop::react(Plant& plant, double t) {
   ++plan_version_;
   land_ = landing_times(plan_, walk_.steps.size());
   ++res_.replans;
+  res_.replan_times.push_back(grid_->at(std::int64_t(std::llround(t / cfg_.dt))));
   plant.follow(walk_, plan_);
 }
 

@@ -92,6 +92,7 @@ struct SimResult {
   double peak_cog_deviation = 0;  ///< max |x - x_ideal|, m
   std::vector<StepDelta> modified_steps;
   int replans = 0;
+  std::vector<double> replan_times;  ///< s, as logged (k dt): the ticks whose re-plan moved the walk
   std::size_t ticks = 0;  ///< ticks simulated
   /// Early stop: the time from which the outcome and the peaks were known (the run ended
   /// there, recovered); empty when the run went to its end or fall.

@@ -113,6 +113,12 @@ void write_log_row(io::CsvWriter& w, const Tick& t) {
   w.end_row();
 }
 
+io::Json execution_json(const SimResult& r, const io::Json& walk_extra) {
+  io::Json times = io::Json::array();
+  for (double t : r.replan_times) times.push_back(t);
+  return {{"walk", plan::footsteps_to_json(r.final_walk, walk_extra)}, {"replan_times_s", times}};
+}
+
 io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
                        const SimConfig& cfg, const SimResult& r, const io::Json& walk_extra) {
   return {{"schema", "gaitkit.simlog/1"},
@@ -127,7 +133,8 @@ io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, c
             {"strategy", to_string(cfg.strategy)},
             {"lock_s", cfg.lock},
             {"window", cfg.window}}},
-          {"push", push ? sim_push_to_json(*push) : io::Json(nullptr)}};
+          {"push", push ? sim_push_to_json(*push) : io::Json(nullptr)},
+          {"executed", execution_json(r, walk_extra)}};
 }
 
 }  // namespace gaitkit::sim

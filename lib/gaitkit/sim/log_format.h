@@ -38,9 +38,16 @@ const LogColumn* log_column_of_signal(const std::string& signal);
 /// One row per tick, numbers in round-trip precision.
 void write_log_row(io::CsvWriter& w, const Tick& t);
 
+/// The walk the run actually executed: {"walk": the final walk (every reactive step in
+/// it: the steps on the ground are never moved and the timing never changes, so its
+/// contacts are the ones of every tick), "replan_times_s": the ticks whose re-plan moved
+/// the walk}. The ideal trajectory of each tick (the re-planned one) is in the log's
+/// ideal_* columns.
+io::Json execution_json(const SimResult& r, const io::Json& walk_extra = io::Json::object());
+
 /// The sidecar LOG.meta.json: what is needed to interpret the log (robot, walk with the
 /// blocks of its document that gaitkit does not interpret, sensor setup, dt, controller
-/// parameters).
+/// parameters, the executed walk: execution_json).
 io::Json log_meta_json(const plan::Footsteps& walk, const robot::Robot& robot, const std::optional<SimPush>& push,
                        const SimConfig& cfg, const SimResult& r, const io::Json& walk_extra = io::Json::object());
 

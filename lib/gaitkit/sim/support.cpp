@@ -11,20 +11,29 @@ namespace {
 double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
-Eigen::Vector2d closest_on_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+// The closest point of the segment [a, b] to p: a + t (b - a), t in [0, 1].
+double closest_on_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
   const Eigen::Vector2d d = b - a;
   const double l2 = d.squaredNorm();
-  if (l2 == 0) return a;
-  return a + std::clamp((p - a).dot(d) / l2, 0.0, 1.0) * d;
+  if (l2 == 0) return 0;
+  return std::clamp((p - a).dot(d) / l2, 0.0, 1.0);
 }
+struct BoundaryPoint {
+  std::size_t edge = 0;  ///< from v[edge] to v[edge + 1]
+  double t = 0;
+  Eigen::Vector2d point;
+};
 // The point of the closed polyline through v (at least one vertex) closest to p.
-Eigen::Vector2d closest_on_boundary(const std::vector<Eigen::Vector2d>& v, const Eigen::Vector2d& p) {
-  Eigen::Vector2d best = v[0];
+BoundaryPoint closest_on_boundary(const std::vector<Eigen::Vector2d>& v, const Eigen::Vector2d& p) {
+  BoundaryPoint best{0, 0, v[0]};
   double dmin = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < v.size(); ++i) {
-    const Eigen::Vector2d c = closest_on_segment(v[i], v[(i + 1) % v.size()], p);
+    const Eigen::Vector2d& a = v[i];
+    const Eigen::Vector2d& b = v[(i + 1) % v.size()];
+    const double t = closest_on_segment(a, b, p);
+    const Eigen::Vector2d c = a + t * (b - a);
     const double d = (c - p).norm();
-    if (d < dmin) dmin = d, best = c;
+    if (d < dmin) dmin = d, best = {i, t, c};
   }
   return best;
 }
@@ -73,13 +82,28 @@ bool Polygon::contains(const Eigen::Vector2d& p, double margin) const {
 
 double Polygon::signed_distance(const Eigen::Vector2d& p) const {
   if (v_.empty()) return std::numeric_limits<double>::infinity();
-  const double d = (closest_on_boundary(v_, p) - p).norm();
+  const double d = (closest_on_boundary(v_, p).point - p).norm();
   return inside(p) ? -d : d;
 }
 
 Eigen::Vector2d Polygon::project(const Eigen::Vector2d& p) const {
   if (v_.empty() || inside(p)) return p;
-  return closest_on_boundary(v_, p);
+  return closest_on_boundary(v_, p).point;
+}
+
+Affine2 Polygon::projection_at(const Eigen::Vector2d& p) const {
+  Affine2 m;
+  if (v_.empty() || inside(p)) return m;
+  const BoundaryPoint c = closest_on_boundary(v_, p);
+  const Eigen::Vector2d a = v_[c.edge], d = v_[(c.edge + 1) % v_.size()] - a;
+  if (c.t > 0 && c.t < 1) {  // on the edge: q -> a + (q - a).d / |d|^2 d
+    m.A = d * d.transpose() / d.squaredNorm();
+    m.b = a - m.A * a;
+  } else {  // at a vertex
+    m.A.setZero();
+    m.b = c.point;
+  }
+  return m;
 }
 
 double Polygon::overlap_depth(const Polygon& other) const {

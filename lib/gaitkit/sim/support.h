@@ -7,6 +7,12 @@
 
 namespace gaitkit::sim {
 
+/// An affine map of the plane, q = A p + b.
+struct Affine2 {
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+};
+
 /// A convex polygon, vertices counter-clockwise.
 class Polygon {
  public:
@@ -23,6 +29,11 @@ class Polygon {
   double signed_distance(const Eigen::Vector2d& p) const;
   /// The closest point of the polygon (p itself when inside).
   Eigen::Vector2d project(const Eigen::Vector2d& p) const;
+  /// The projection about p as an affine map, project(q) = A q + b for q near p (to
+  /// rounding): the identity inside, the orthogonal projection on the line of the edge
+  /// p projects onto, or the constant vertex. A is the derivative of project at p (where
+  /// it has one): what a model differentiated by autodiff needs (fit/residuals.h).
+  Affine2 projection_at(const Eigen::Vector2d& p) const;
   /// How deep two polygons interpenetrate (separating-axis test: the smallest overlap of
   /// their projections on the edge normals of both); <= 0 when they do not intersect.
   double overlap_depth(const Polygon& other) const;
