@@ -134,6 +134,25 @@ void correct_for_autocorrelation(FitResult& res, CovarianceOut& cov) {
   }
 }
 
+// The reported covariance: the model-based one (AR(1)-inflated) or the block bootstrap's,
+// whichever has the larger variance, parameter by parameter (each variance is an honest
+// bound only where its assumption holds: white or AR(1) residuals, or blocks longer than
+// the residuals' correlation; the larger never claims more than the data carry). The
+// correlations follow the chosen variances.
+void use_block_bootstrap(FitResult& res, CovarianceOut& cov) {
+  if (cov.block.size() == 0) return;
+  const long n = cov.cov.rows();
+  Eigen::VectorXd scale(n);
+  res.block_bootstrap_ratio.assign(std::size_t(n), NAN);
+  for (long p = 0; p < n; ++p) {
+    const double m = cov.cov(p, p), b = cov.block(p, p);
+    res.block_bootstrap_ratio[std::size_t(p)] = m > 0 ? std::sqrt(b / m) : NAN;
+    scale(p) = b > m ? std::sqrt(b / m) : 1.0;
+  }
+  res.block_bootstrap_s = cov.block_s;
+  cov.cov = scale.asDiagonal() * cov.cov * scale.asDiagonal();
+}
+
 void fill_poles(FitResult& res, const double* pt, PoleShape shape, const ParameterLayout& layout,
                 const std::vector<double>& sd, const std::vector<bool>& ident) {
   const std::size_t po = std::size_t(*layout.poles);
@@ -184,8 +203,10 @@ void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, co
   correct_for_autocorrelation(res, cov);
   const std::size_t n = std::size_t(P);
   std::vector<double> sd(n, NAN);
-  if (cov.ok)
+  if (cov.ok) {
+    use_block_bootstrap(res, cov);
     for (std::size_t p = 0; p < n; ++p) sd[p] = std::abs(ph.deriv[p]) * std::sqrt(cov.cov(long(p), long(p)));
+  }
   std::vector<bool> ident(n, true);
   for (std::size_t p = 0; p < n; ++p) {
     const bool excited = layout.excited(int(p));

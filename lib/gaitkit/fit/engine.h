@@ -169,6 +169,9 @@ struct Setup {
   std::size_t max_starts = 3;  ///< LM runs from the best starts by plain cost
   std::function<void(PoleShape)> set_shape;  ///< switches every model's pole shape (empty: no poles)
   ParameterLayout layout;
+  /// Known symmetries of the cost: from stage 1's best, the starts of the other basins
+  /// it may hide (each is refined and the lower cost wins); empty: none.
+  std::function<std::vector<Start<P>>(const Start<P>&)> mirror;
 };
 
 /// Adds one log's model with its measured values (`channels` interleaved per row) and the
@@ -362,6 +365,20 @@ Outcome<P> run_stages(Setup<P>& s, const CommonOptions& opt, std::vector<LogRepo
     }
   }
   if (!std::isfinite(best)) throw NumericalError(what + ": no start gave a finite cost (the model diverges)");
+  if (s.mirror) {
+    const Start<P> found = best_start;
+    for (const Start<P>& st : s.mirror(found)) {
+      if (s.set_shape) s.set_shape(st.shape);
+      Solved<P> sol = solve<P>(s.trajs, st.theta, s.bounds, Loss{LossKind::Trivial, 1}, opt, what + " stage 1, mirrored start");
+      out.total_iterations += iterations_of(sol.summary);
+      out.start_costs.push_back(sol.summary.final_cost);
+      if (sol.summary.IsSolutionUsable() && sol.summary.final_cost < best) {
+        best = sol.summary.final_cost;
+        best_start.theta = sol.theta();
+        best_start.shape = st.shape;
+      }
+    }
+  }
   out.stage1_cost = best;
   out.shape = best_start.shape;
   if (s.set_shape) s.set_shape(out.shape);
@@ -379,25 +396,54 @@ Outcome<P> run_stages(Setup<P>& s, const CommonOptions& opt, std::vector<LogRepo
 struct CovarianceOut {
   bool ok = false;
   Eigen::MatrixXd cov;                 ///< theta, scaled by s^2
+  Eigen::MatrixXd block;               ///< theta: the block bootstrap's (empty: none)
+  double block_s = 0;                  ///< the bootstrap's block length
   std::vector<bool> null_param;        ///< parameters spanning a (near) null space
   double sigma_scale = 1;
 };
 
-/// Rows of the Jacobian of the solved problem as J^T J (P x P).
+/// The solved problem's Jacobian (robustified, weighted) as J^T J (P x P) and, for the
+/// block bootstrap, the score J_b^T r_b of every block of `block_rows[t]` consecutive rows
+/// of each trajectory t (rows in the order the residual blocks were added: trajectory by
+/// trajectory, sample by sample).
 template <int P>
-Eigen::Matrix<double, P, P> normal_matrix(Solved<P>& s) {
+struct NormalEquations {
+  Eigen::Matrix<double, P, P> jtj = Eigen::Matrix<double, P, P>::Zero();
+  std::vector<Eigen::Matrix<double, P, 1>> block_scores;
+};
+template <int P>
+NormalEquations<P> normal_equations(Solved<P>& s, const Trajs<P>& trajs, const std::vector<std::size_t>& block_rows) {
   ceres::CRSMatrix crs;
   ceres::Problem::EvaluateOptions eo;
   double cost = 0;
-  s.problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
-  Eigen::Matrix<double, P, P> jtj = Eigen::Matrix<double, P, P>::Zero();
-  for (int r = 0; r < crs.num_rows; ++r) {
-    Eigen::Matrix<double, P, 1> row = Eigen::Matrix<double, P, 1>::Zero();
-    for (int k = crs.rows[std::size_t(r)]; k < crs.rows[std::size_t(r) + 1]; ++k)
-      row(crs.cols[std::size_t(k)]) = crs.values[std::size_t(k)];
-    jtj += row * row.transpose();
+  std::vector<double> r;
+  s.problem->Evaluate(eo, &cost, &r, nullptr, &crs);
+  NormalEquations<P> ne;
+  std::size_t row = 0;
+  for (std::size_t t = 0; t < trajs.size(); ++t) {
+    const std::size_t rows = trajs[t]->size(), L = std::max<std::size_t>(1, block_rows[t]);
+    for (std::size_t i = 0; i < rows; ++i, ++row) {
+      Eigen::Matrix<double, P, 1> j = Eigen::Matrix<double, P, 1>::Zero();
+      for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) j(crs.cols[std::size_t(k)]) = crs.values[std::size_t(k)];
+      ne.jtj += j * j.transpose();
+      if (i % L == 0) ne.block_scores.push_back(Eigen::Matrix<double, P, 1>::Zero());
+      ne.block_scores.back() += j * r[row];
+    }
   }
-  return jtj;
+  return ne;
+}
+
+/// The block bootstrap of the estimate, linearised: resampling whole blocks of residuals
+/// (with replacement) and taking the Gauss-Newton step from the estimate gives
+/// delta = H^-1 sum_b s_b (s_b = J_b^T r_b the block's score, H = J^T J), whose covariance
+/// over the resamplings is H^-1 (sum_b s_b s_b^T) H^-1 (the block sandwich). Blocks long
+/// against the residuals' correlation keep what coloured residuals carry; no refit needed.
+template <int P>
+Eigen::MatrixXd block_bootstrap_covariance(const NormalEquations<P>& ne) {
+  Eigen::Matrix<double, P, P> S = Eigen::Matrix<double, P, P>::Zero();
+  for (const auto& b : ne.block_scores) S += b * b.transpose();
+  const Eigen::Matrix<double, P, P> Hi = ne.jtj.inverse();
+  return Hi * S * Hi;
 }
 
 /// Marks the parameters spanning a (near) null space of the column-normalised J^T J,
@@ -432,14 +478,30 @@ bool find_null_space(const Eigen::Matrix<double, P, P>& jtj, const std::vector<s
   return any_null;
 }
 
+/// Block length of the block bootstrap, s (see README: longer than the residuals' correlation).
+inline constexpr double kBootstrapBlock = 0.2;
+
 template <int P>
-CovarianceOut covariance(Solved<P>& s, const std::vector<std::string>& names, std::vector<std::string>& notes) {
+CovarianceOut covariance(Solved<P>& s, const Setup<P>& setup, const std::vector<std::string>& names,
+                         std::vector<std::string>& notes) {
   CovarianceOut out;
   out.null_param.assign(P, false);
   const double N = double(s.residuals);
   out.sigma_scale = N > P ? std::sqrt(2 * s.summary.final_cost / (N - P)) : NAN;
+  std::vector<std::size_t> block_rows;
+  for (std::size_t t = 0; t < setup.trajs.size(); ++t) {
+    const auto& tm = setup.times[t];
+    const double dt = tm.size() > 1 ? (tm.back() - tm.front()) / double(tm.size() - 1) : 1.0;
+    block_rows.push_back(std::size_t(std::max(1.0, std::round(kBootstrapBlock / dt))) * std::size_t(setup.trajs[t]->channels));
+  }
+  const NormalEquations<P> ne = normal_equations<P>(s, setup.trajs, block_rows);
   // Jacobian rank: eigen-analysis of the column-normalised J^T J (names the parameter)
-  const bool any_null = find_null_space<P>(normal_matrix<P>(s), names, out, notes);
+  const bool any_null = find_null_space<P>(ne.jtj, names, out, notes);
+  if (!any_null) {
+    out.block = block_bootstrap_covariance<P>(ne);
+    out.block_s = kBootstrapBlock;
+    if (!out.block.allFinite()) out.block.resize(0, 0);
+  }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.min_reciprocal_condition_number = 1e-300;  // identifiability is judged on the normalised J^T J above
@@ -502,7 +564,7 @@ void finish(FitResult& res, Outcome<P>& o, const Setup<P>& s, const CommonOption
   const auto& th = o.final.theta();
   fill_summary(res, o.final.summary, o.final.residuals, o.shape, o.start_costs, o.total_iterations);
   fill_curves<P>(s.trajs, th.data(), res.logs, s.times);
-  CovarianceOut cov = covariance<P>(o.final, parameter_names(s.layout, P, o.shape), res.notes);
+  CovarianceOut cov = covariance<P>(o.final, s, parameter_names(s.layout, P, o.shape), res.notes);
   fill_estimates(res, th.data(), P, o.shape, s.layout, cov, opt);
 }
 

@@ -88,6 +88,12 @@ io::Json fit_to_json(const FitResult& r, const FitOptions& opt) {
   j["sigma_scale"] = num_or_null(r.sigma_scale);
   j["residual_autocorrelation"] = num_or_null(r.residual_autocorrelation);
   j["std_inflation"] = num_or_null(r.std_inflation);
+  if (!r.block_bootstrap_ratio.empty()) {
+    io::Json ratio = io::Json::object();
+    for (std::size_t p = 0; p < r.parameters.size() && p < r.block_bootstrap_ratio.size(); ++p)
+      ratio[r.parameters[p].name] = num_or_null(r.block_bootstrap_ratio[p]);
+    j["block_bootstrap"] = {{"block_s", r.block_bootstrap_s}, {"std_ratio", ratio}};
+  }
   j["start_costs"] = r.start_costs;
   j["loss"] = {{"type", to_string(r.loss)}, {"scale", r.loss.scale}};
   if (r.problem == ProblemKind::Joint) j["mode"] = r.joint_mode;

@@ -256,6 +256,22 @@ FitResult fit_joint(const std::vector<Log>& logs, const CommonOptions& common, c
   s.max_starts = 4;
   s.layout = {.lpf = 0, .poles = 1, .lpf_excited = excited, .poles_excited = excited, .gain = gains.front()};
   shape_all_as<4, JointModel>(s);
+  // The force-to-command path k3 g / ((s + g)(s - k3)) is symmetric in g and the fastest
+  // real pole (README: Limits): the mirrored basin, g <-> -pole, is always tried.
+  s.mirror = [&s](const Start<4>& found) {
+    Start<4> m = found;
+    std::size_t fast = 1;
+    if (found.shape == PoleShape::Real) {
+      for (std::size_t i = 2; i < 4; ++i)
+        if (found.theta[i] > found.theta[fast]) fast = i;
+    } else {
+      fast = 3;  // the real pole of a complex pair
+    }
+    std::swap(m.theta[0], m.theta[fast]);
+    for (int p = 0; p < 4; ++p)
+      m.theta[std::size_t(p)] = std::clamp(m.theta[std::size_t(p)], s.bounds.lo[std::size_t(p)], s.bounds.hi[std::size_t(p)]);
+    return std::vector<Start<4>>{m};
+  };
   res.loss = common.loss;
   Outcome<4> o = run_stages<4>(s, common, res.logs, "joint");
   finish<4>(res, o, s, common);

@@ -67,6 +67,10 @@ struct FitResult {
   double sigma_scale = 1;              ///< sqrt(2 cost / (N - P)) applied to the covariance
   double residual_autocorrelation = 0; ///< lag-1, over all channels and logs
   double std_inflation = 1;            ///< AR(1) correction applied to the stds (1: none)
+  /// Per parameter (theta order): block-bootstrap std / model-based std (AR(1)-inflated);
+  /// the reported std is the larger. Empty: no bootstrap (singular problem).
+  std::vector<double> block_bootstrap_ratio;
+  double block_bootstrap_s = 0;        ///< its block length, s
   std::vector<double> start_costs;     ///< stage-1 cost of every start
   std::vector<std::string> notes;      ///< why something is not identified, assumptions
   std::vector<std::string> warnings;   ///< what the user must know (also in notes): gait-fit prints them on stderr
