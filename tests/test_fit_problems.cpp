@@ -179,6 +179,94 @@ TEST(FitNoise, StdConsistentWithErrorsOverSeeds) {
 }
 
 // --------------------------------------------------------------------------------------
+// A realistic push: the 30 N s forward push of data/pushes/forward.json on the shipped
+// short walk, combined strategy: the ZMP saturates at the sole's edge and the controller
+// steps. The measured-ZMP fit models the saturation to the support of the executed walk.
+// --------------------------------------------------------------------------------------
+
+namespace {
+SimLog reactive_step_log(std::uint64_t seed) {
+  SimSpec spec;
+  spec.g = 25;
+  spec.poles = {-12.0, -3.4, -1.3};
+  spec.walk_file = "data/plans/shortwalk.json";
+  spec.strategy = sim::Strategy::Combined;
+  spec.magnitude = 300;
+  spec.direction_deg = 0;
+  spec.step = 3;
+  spec.height = 0.81;
+  spec.seed = seed;
+  return simulate(spec);
+}
+}  // namespace
+
+TEST(FitSaturation, MeasuredZmpOfAPushWithAReactiveStep) {
+  const SimLog s = reactive_step_log(20);
+  ASSERT_FALSE(s.result.fall_time);
+  ASSERT_GT(s.result.replans, 0) << "the push must make the controller step";
+  ASSERT_FALSE(s.result.modified_steps.empty());
+  ASSERT_EQ(s.result.replan_times.size(), std::size_t(s.result.replans));
+  ASSERT_TRUE(saturated_after(s.ticks, push_onset(s.ticks))) << "the push must saturate the ZMP";
+  fit::FitOptions opt;
+  opt.joint.targets.zmp = true;
+  const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {s.log}, opt);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.warnings.empty());
+  const double truth[4] = {25, -12, -3.4, -1.3}, tol[4] = {0.02, 0.05, 0.05, 0.05};
+  ASSERT_EQ(r.parameters.size(), 4u);
+  for (int p = 0; p < 4; ++p) {
+    const fit::Estimate& e = r.parameters[std::size_t(p)];
+    std::printf("%-16s %.6g +- %.3g (true %g)\n", e.name.c_str(), e.value, e.std, truth[p]);
+    ASSERT_TRUE(e.identifiable) << e.name;
+    EXPECT_LE(std::abs(e.value / truth[p] - 1), tol[p]) << e.name;
+    EXPECT_LE(std::abs(e.value - truth[p]), 4 * e.std) << e.name;
+  }
+  // the residuals of an adequate model are white
+  EXPECT_LT(std::abs(r.residual_autocorrelation), 0.2);
+  ASSERT_FALSE(r.block_bootstrap_ratio.empty());
+
+  // The planned walk's contacts (the log does not say what was executed): a warning.
+  fit::Log planned = s.log;
+  planned.executed_walk.reset();
+  const fit::FitResult w = fit::fit(fit::ProblemKind::Joint, {planned}, opt);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("does not say which walk was executed"), std::string::npos) << w.warnings[0];
+}
+
+TEST(FitSaturation, TheModelSaturatesAsThePlant) {
+  // Replayed with the true parameters, the model's realised ZMP is the plant's (the
+  // logged ground-truth ZMP zmp_{x,y}_m), saturated or not, also across the re-plans
+  // (whose ticks estimate p_F with the previous plan: fit::pdis_rows).
+  const SimLog s = reactive_step_log(3);
+  fit::FitOptions opt;
+  opt.joint.targets.zmp = true;
+  opt.joint.zmp_lag = 0;
+  const fit::LogContext ctx = fit::log_context(s.log, "test");
+  const std::vector<double> raw = fit::raw_external_force(s.log, ctx, "test");
+  fit::JointModel m = fit::make_joint_model(s.log, ctx, opt.joint.targets, raw, opt);
+  ASSERT_FALSE(m.support.empty());
+  const double th[4] = {std::log(25.0), std::log(12.0), std::log(3.4), std::log(1.3)};
+  std::vector<double> pred(m.size());
+  m.predict(th, pred.data());
+  std::size_t saturated = 0;
+  double worst = 0;
+  for (std::size_t k = m.out_begin; k < m.n; ++k) {
+    const sim::Tick& t = s.ticks[k];
+    if (std::hypot(t.p[0] - t.p_cmd[0], t.p[1] - t.p_cmd[1]) > 1e-9) ++saturated;
+    for (int a = 0; a < 2; ++a) worst = std::max(worst, std::abs(pred[2 * (k - m.out_begin) + std::size_t(a)] - t.p[a]));
+  }
+  EXPECT_GT(saturated, 20u);
+  EXPECT_LT(worst, 1e-9);
+  // without the polygons the model follows the command, not the robot
+  m.support.clear();
+  m.predict(th, pred.data());
+  double off = 0;
+  for (std::size_t k = m.out_begin; k < m.n; ++k)
+    for (int a = 0; a < 2; ++a) off = std::max(off, std::abs(pred[2 * (k - m.out_begin) + std::size_t(a)] - s.ticks[k].p[a]));
+  EXPECT_GT(off, 1e-3);
+}
+
+// --------------------------------------------------------------------------------------
 // Identifiability
 // --------------------------------------------------------------------------------------
 

@@ -56,12 +56,17 @@ struct SimSpec {
   double force_noise = 3, imu_noise = 0.05, torque_noise = 0;
   std::uint64_t seed = 1;
   bool long_walk = false;
+  std::string walk_file;  ///< a walk of data/plans (wins over long_walk)
+  sim::Strategy strategy = sim::Strategy::Feedback;
+  double fraction = 0.1, height = 0.8;  ///< push onset in the step, push height
 };
 
 inline SimLog simulate(const SimSpec& s) {
-  const plan::Footsteps walk = s.long_walk ? straight_walk() : short_walk();
+  const plan::Footsteps walk = !s.walk_file.empty() ? plan::load_footsteps((source_dir() / s.walk_file).string())
+                               : s.long_walk       ? straight_walk()
+                                                   : short_walk();
   sim::SimConfig cfg;
-  cfg.strategy = sim::Strategy::Feedback;
+  cfg.strategy = s.strategy;
   cfg.lpf_cutoff = s.g;
   if (!s.poles.empty()) cfg.poles = control::Poles{s.poles[0], s.poles[1], s.poles[2]};
   cfg.sensors.force = {s.force_noise, 0, 0};
@@ -71,15 +76,15 @@ inline SimLog simulate(const SimSpec& s) {
   std::optional<sim::SimPush> push;
   if (s.magnitude > 0) {
     std::ostringstream js;
-    js << R"({"schema":"gaitkit.push/1","onset":{"step":)" << s.step << R"(,"fraction":0.1},"duration":0.1,)"
-       << R"("profile":"rectangle","magnitude":)" << s.magnitude << R"(,"direction_deg":)" << s.direction_deg
-       << R"(,"height":0.8})";
+    js << R"({"schema":"gaitkit.push/1","onset":{"step":)" << s.step << R"(,"fraction":)" << s.fraction
+       << R"(},"duration":0.1,"profile":"rectangle","magnitude":)" << s.magnitude << R"(,"direction_deg":)"
+       << s.direction_deg << R"(,"height":)" << s.height << "}";
     push = sim::sim_push_from_document(io::parse_document(js.str(), "push.json", "push"), "push.json",
                                        plan::plan_analytic(walk));
   }
   SimLog out;
   out.result = sim::simulate(walk, test_robot(), push, cfg, [&](const sim::Tick& t) { out.ticks.push_back(t); });
-  out.log = fit::log_from_ticks(out.ticks, test_robot(), walk, "sim");
+  out.log = fit::log_from_ticks(out.ticks, test_robot(), walk, "sim", &out.result.final_walk, out.result.replan_times);
   return out;
 }
 

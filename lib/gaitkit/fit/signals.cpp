@@ -257,6 +257,18 @@ std::vector<PdisRow> pdis_rows(const Log& log, const LogContext& ctx, const std:
   std::vector<PdisRow> r(log.rows);
   for (std::size_t k = 0; k < log.rows; ++k)
     r[k] = PdisRow::make(ctx.height[k], icx[k] - izx[k], icy[k] - izy[k], ctx.mass, ctx.gravity);
+  // At a re-plan tick the controller estimated p_F before re-planning, with the ideal
+  // state of the plan it was following, and logged the re-planned one: r of that tick is
+  // the previous plan's, extrapolated from the two ticks before (error O(dt^2) of r).
+  const auto& t = log[Sig::time];
+  for (double tr : log.replan_times) {
+    const auto at = std::lower_bound(t.begin(), t.end(), tr - 0.5 * ctx.dt[0]);
+    const std::size_t k = std::size_t(at - t.begin());
+    if (k < 2 || k >= log.rows || std::abs(t[k] - tr) > 0.5 * ctx.dt[0]) continue;
+    const double rx = 2 * (icx[k - 1] - izx[k - 1]) - (icx[k - 2] - izx[k - 2]);
+    const double ry = 2 * (icy[k - 1] - izy[k - 1]) - (icy[k - 2] - izy[k - 2]);
+    r[k] = PdisRow::make(ctx.height[k], rx, ry, ctx.mass, ctx.gravity);
+  }
   return r;
 }
 

@@ -83,7 +83,8 @@ struct Window {
 };
 Window window_of(const Log& log, const CommonOptions& opt);
 
-/// The (26)-(27) coefficients of every tick (r = ideal COG - ideal ZMP).
+/// The (26)-(27) coefficients of every tick (r = ideal COG - ideal ZMP; at the log's re-plan
+/// times, the ideal state of the plan before the re-plan, which the controller used).
 std::vector<PdisRow> pdis_rows(const Log& log, const LogContext& ctx, const std::string& who);
 
 /// All the sensors of the raw F_ext (24) are logged and finite.
