@@ -231,6 +231,12 @@ TEST(FitSaturation, MeasuredZmpOfAPushWithAReactiveStep) {
   const fit::FitResult w = fit::fit(fit::ProblemKind::Joint, {planned}, opt);
   ASSERT_EQ(w.warnings.size(), 1u);
   EXPECT_NE(w.warnings[0].find("does not say which walk was executed"), std::string::npos) << w.warnings[0];
+  // ... and with the wrong contacts the model does not explain the data: whatever is
+  // reported is within 4 reported standard deviations of the truth (here: nothing)
+  for (int p = 0; p < 4; ++p) {
+    const fit::Estimate& e = w.parameters[std::size_t(p)];
+    if (e.identifiable) EXPECT_LE(std::abs(e.value - truth[p]), 4 * e.std) << e.name;
+  }
 }
 
 TEST(FitSaturation, TheModelSaturatesAsThePlant) {

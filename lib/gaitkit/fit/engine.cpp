@@ -1,5 +1,8 @@
 #include "gaitkit/fit/engine.h"
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
 namespace gaitkit::fit {
 
 ceres::CallbackReturnType Progress::operator()(const ceres::IterationSummary& s) {
@@ -153,6 +156,120 @@ void use_block_bootstrap(FitResult& res, CovarianceOut& cov) {
   cov.cov = scale.asDiagonal() * cov.cov * scale.asDiagonal();
 }
 
+// Model adequacy (README: "Never a confident wrong value"). A model that explains the
+// data leaves white residuals (the measurement noise) and gives the same parameters from
+// any part of the data.
+//   whiteness  lag-1 autocorrelation of the residuals above kWhitenessLimit: nothing is
+//              reported (an AR(1) inflation is no remedy for a residual that is mostly
+//              misfit);
+//   window     the samples of each log are split at kSplitAfterPush s after its push: the
+//              push response and the rest. The estimates of each part, linearised about
+//              the fit (one Gauss-Newton step on its blocks, theta_X = theta - H_X^-1 g_X),
+//              and their variances (the larger of the model-based and the block bootstrap's)
+//              must agree within kWindowSigmas combined standard deviations.
+constexpr double kWhitenessLimit = 0.8;
+constexpr double kMaxConsistencyScale = 3.0;
+
+// Consistency between logs (several logs sharing the parameters): each log's estimate,
+// linearised about the joint fit (theta_i = theta - H_i^-1 g_i over its blocks), against
+// its own precision, chi2 = sum_i g_i^T H_i^+ g_i / s^2 with sum_i rank(H_i) - P degrees
+// of freedom. Logs that scatter more than their precisions allow make the joint estimate
+// less precise than the model says: its covariance is scaled by the Birge ratio
+// chi2 / dof when above 1 (the scale factor of the Particle Data Group for inconsistent
+// measurements); above kMaxConsistencyScale^2 the logs disagree and nothing is reported
+// (check_adequacy).
+void between_log_consistency(FitResult& res, CovarianceOut& cov) {
+  if (res.logs.size() < 2 || cov.blocks.empty()) return;
+  const long P = cov.cov.rows();
+  std::vector<Eigen::MatrixXd> H(res.logs.size(), Eigen::MatrixXd::Zero(P, P));
+  std::vector<Eigen::VectorXd> g(res.logs.size(), Eigen::VectorXd::Zero(P));
+  for (const auto& b : cov.blocks) H[b.log] += b.jtj, g[b.log] += b.score;
+  const double s2 = res.sigma_scale * res.sigma_scale;
+  double chi2 = 0;
+  long dof = -P;
+  for (std::size_t i = 0; i < H.size(); ++i) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(H[i]);
+    cod.setThreshold(1e-10);
+    dof += cod.rank();
+    chi2 += g[i].dot(cod.solve(g[i])) / s2;
+  }
+  if (dof < 1 || !std::isfinite(chi2)) return;
+  res.consistency_chi2 = chi2;
+  res.consistency_dof = int(dof);
+  const double ratio = chi2 / double(dof);
+  res.consistency_scale = std::sqrt(std::max(1.0, ratio));
+  if (ratio > 1) {
+    cov.cov *= ratio;
+    std::ostringstream o;
+    o << "the logs scatter more than their precisions allow (between-log chi2 " << chi2 << " with " << dof
+      << " degrees of freedom): standard deviations scaled by " << res.consistency_scale;
+    res.notes.push_back(o.str());
+  }
+}
+constexpr double kSplitAfterPush = 0.5;
+constexpr double kWindowSigmas = 4.0;
+
+void check_adequacy(FitResult& res, const CovarianceOut& cov, const Phys& ph, std::vector<bool>& ident) {
+  const std::size_t n = ident.size();
+  if (res.residual_autocorrelation > kWhitenessLimit) {
+    std::ostringstream o;
+    o << "the model does not explain the data: the residuals are strongly coloured (lag-1 autocorrelation "
+      << res.residual_autocorrelation << " > " << kWhitenessLimit << "): no parameter is reported";
+    res.notes.push_back(o.str());
+    std::fill(ident.begin(), ident.end(), false);
+    return;
+  }
+  if (res.consistency_scale > kMaxConsistencyScale) {
+    std::ostringstream o;
+    o << "the logs disagree (between-log scale factor " << res.consistency_scale << " > " << kMaxConsistencyScale
+      << "): the model does not explain them all with one set of parameters, no parameter is reported";
+    res.notes.push_back(o.str());
+    std::fill(ident.begin(), ident.end(), false);
+    return;
+  }
+  if (cov.blocks.empty()) return;
+  const long P = long(n);
+  struct Part {
+    Eigen::MatrixXd H, S;
+    Eigen::VectorXd g;
+    std::size_t blocks = 0;
+  };
+  Part part[2];
+  for (auto& q : part) q = {Eigen::MatrixXd::Zero(P, P), Eigen::MatrixXd::Zero(P, P), Eigen::VectorXd::Zero(P), 0};
+  for (const auto& b : cov.blocks) {
+    const auto& w = res.logs[b.log].push_window;
+    const int k = w && b.t >= (*w)[1] + kSplitAfterPush ? 1 : 0;
+    part[k].H += b.jtj;
+    part[k].g += b.score;
+    part[k].S += b.score * b.score.transpose();
+    ++part[k].blocks;
+  }
+  if (part[1].blocks == 0 || part[0].blocks == 0) return;
+  const double s2 = res.sigma_scale * res.sigma_scale * res.std_inflation * res.std_inflation;
+  Eigen::VectorXd d[2], var[2];
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(part[k].H);
+    if (!lu.isInvertible()) return;  // a part alone does not identify theta: no test
+    const Eigen::MatrixXd Hi = lu.inverse();
+    d[k] = -Hi * part[k].g;
+    const Eigen::MatrixXd sand = Hi * part[k].S * Hi;
+    var[k] = (s2 * Hi.diagonal()).cwiseMax(sand.diagonal());
+  }
+  res.window_split_z.assign(n, NAN);
+  for (std::size_t p = 0; p < n; ++p) {
+    const double z = std::abs(d[0](long(p)) - d[1](long(p))) / std::sqrt(var[0](long(p)) + var[1](long(p)));
+    res.window_split_z[p] = z;
+    if (!(z <= kWindowSigmas) && ident[p]) {
+      std::ostringstream o;
+      o << ph.names[p] << ": not reported: the estimate depends on the fitted window (the push response up to "
+        << kSplitAfterPush << " s after the push and the rest of the logs give estimates " << z
+        << " standard deviations apart): the model does not explain the data";
+      res.notes.push_back(o.str());
+      ident[p] = false;
+    }
+  }
+}
+
 void fill_poles(FitResult& res, const double* pt, PoleShape shape, const ParameterLayout& layout,
                 const std::vector<double>& sd, const std::vector<bool>& ident) {
   const std::size_t po = std::size_t(*layout.poles);
@@ -205,6 +322,7 @@ void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, co
   std::vector<double> sd(n, NAN);
   if (cov.ok) {
     use_block_bootstrap(res, cov);
+    between_log_consistency(res, cov);
     for (std::size_t p = 0; p < n; ++p) sd[p] = std::abs(ph.deriv[p]) * std::sqrt(cov.cov(long(p), long(p)));
   }
   std::vector<bool> ident(n, true);
@@ -222,6 +340,7 @@ void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, co
       ident[p] = false;
     }
   }
+  if (cov.ok) check_adequacy(res, cov, ph, ident);
   for (std::size_t p = 0; p < n; ++p) res.parameters.push_back({ph.names[p], ph.value[p], sd[p], ident[p]});
   if (layout.lpf) {
     res.lpf_cutoff = ph.value[std::size_t(*layout.lpf)];

@@ -398,6 +398,13 @@ struct CovarianceOut {
   Eigen::MatrixXd cov;                 ///< theta, scaled by s^2
   Eigen::MatrixXd block;               ///< theta: the block bootstrap's (empty: none)
   double block_s = 0;                  ///< the bootstrap's block length
+  struct Block {
+    Eigen::VectorXd score;              ///< J_b^T r_b
+    Eigen::MatrixXd jtj;                ///< J_b^T J_b
+    std::size_t log = 0;
+    double t = 0;                       ///< time of its first sample
+  };
+  std::vector<Block> blocks;           ///< the bootstrap's blocks (for the window check)
   std::vector<bool> null_param;        ///< parameters spanning a (near) null space
   double sigma_scale = 1;
 };
@@ -410,9 +417,13 @@ template <int P>
 struct NormalEquations {
   Eigen::Matrix<double, P, P> jtj = Eigen::Matrix<double, P, P>::Zero();
   std::vector<Eigen::Matrix<double, P, 1>> block_scores;
+  std::vector<Eigen::Matrix<double, P, P>> block_jtj;
+  std::vector<std::size_t> block_log;   ///< log index of each block
+  std::vector<double> block_t;          ///< time of each block's first row
 };
 template <int P>
-NormalEquations<P> normal_equations(Solved<P>& s, const Trajs<P>& trajs, const std::vector<std::size_t>& block_rows) {
+NormalEquations<P> normal_equations(Solved<P>& s, const Trajs<P>& trajs, const std::vector<std::vector<double>>& times,
+                                     const std::vector<std::size_t>& block_rows) {
   ceres::CRSMatrix crs;
   ceres::Problem::EvaluateOptions eo;
   double cost = 0;
@@ -426,8 +437,15 @@ NormalEquations<P> normal_equations(Solved<P>& s, const Trajs<P>& trajs, const s
       Eigen::Matrix<double, P, 1> j = Eigen::Matrix<double, P, 1>::Zero();
       for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) j(crs.cols[std::size_t(k)]) = crs.values[std::size_t(k)];
       ne.jtj += j * j.transpose();
-      if (i % L == 0) ne.block_scores.push_back(Eigen::Matrix<double, P, 1>::Zero());
+      if (i % L == 0) {
+        ne.block_scores.push_back(Eigen::Matrix<double, P, 1>::Zero());
+        ne.block_jtj.push_back(Eigen::Matrix<double, P, P>::Zero());
+        ne.block_log.push_back(trajs[t]->log_index);
+        const std::size_t sample = i / std::size_t(trajs[t]->channels);
+        ne.block_t.push_back(sample < times[t].size() ? times[t][sample] : NAN);
+      }
       ne.block_scores.back() += j * r[row];
+      ne.block_jtj.back() += j * j.transpose();
     }
   }
   return ne;
@@ -494,13 +512,15 @@ CovarianceOut covariance(Solved<P>& s, const Setup<P>& setup, const std::vector<
     const double dt = tm.size() > 1 ? (tm.back() - tm.front()) / double(tm.size() - 1) : 1.0;
     block_rows.push_back(std::size_t(std::max(1.0, std::round(kBootstrapBlock / dt))) * std::size_t(setup.trajs[t]->channels));
   }
-  const NormalEquations<P> ne = normal_equations<P>(s, setup.trajs, block_rows);
+  const NormalEquations<P> ne = normal_equations<P>(s, setup.trajs, setup.times, block_rows);
   // Jacobian rank: eigen-analysis of the column-normalised J^T J (names the parameter)
   const bool any_null = find_null_space<P>(ne.jtj, names, out, notes);
   if (!any_null) {
     out.block = block_bootstrap_covariance<P>(ne);
     out.block_s = kBootstrapBlock;
     if (!out.block.allFinite()) out.block.resize(0, 0);
+    for (std::size_t b = 0; b < ne.block_scores.size(); ++b)
+      out.blocks.push_back({ne.block_scores[b], ne.block_jtj[b], ne.block_log[b], ne.block_t[b]});
   }
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;

@@ -94,6 +94,14 @@ io::Json fit_to_json(const FitResult& r, const FitOptions& opt) {
       ratio[r.parameters[p].name] = num_or_null(r.block_bootstrap_ratio[p]);
     j["block_bootstrap"] = {{"block_s", r.block_bootstrap_s}, {"std_ratio", ratio}};
   }
+  if (r.consistency_dof > 0)
+    j["between_logs"] = {{"chi2", r.consistency_chi2}, {"dof", r.consistency_dof}, {"std_scale", r.consistency_scale}};
+  if (!r.window_split_z.empty()) {
+    io::Json z = io::Json::object();
+    for (std::size_t p = 0; p < r.parameters.size() && p < r.window_split_z.size(); ++p)
+      z[r.parameters[p].name] = num_or_null(r.window_split_z[p]);
+    j["window_split_z"] = z;
+  }
   j["start_costs"] = r.start_costs;
   j["loss"] = {{"type", to_string(r.loss)}, {"scale", r.loss.scale}};
   if (r.problem == ProblemKind::Joint) j["mode"] = r.joint_mode;

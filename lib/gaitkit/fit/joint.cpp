@@ -231,7 +231,7 @@ FitResult fit_joint(const std::vector<Log>& logs, const CommonOptions& common, c
       throw InputError(log.source + ": the logs of one joint fit must have the same targets (the logs' default "
                        "targets differ: choose the targets)");
     const ZmpSource zsrc = zmp_source_of(log, opt.zmp_source);
-    if (tg.zmp) res.notes.push_back(log.source + ": measured ZMP " + (zsrc == ZmpSource::Wrenches ? "computed from the ankle wrenches with the contacts of the executed walk" : "read from the log"));
+    if (tg.zmp) res.notes.push_back(log.source + ": measured ZMP " + (zsrc == ZmpSource::Wrenches ? (log.executed_walk ? "computed from the ankle wrenches with the contacts of the executed walk" : "computed from the ankle wrenches with the contacts of the given walk") : "read from the log"));
     JointModel m = joint_model(log, ctx, tg, raw, win, fb, opt);
     note_contacts(log, tg, m, res.notes, res.warnings);
     std::vector<double> meas = joint_measured(log, tg, zsrc, m.closed_loop ? win.begin : 0, m), times;

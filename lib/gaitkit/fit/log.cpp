@@ -352,8 +352,10 @@ Log parse_log(const std::string& text, const std::string& source, const LogMap& 
   return log;
 }
 
-void read_sidecar(const std::string& path, Log& log) {
-  const io::Document doc = io::load_document(path, "");
+void read_sidecar(const std::string& path, Log& log) { read_sidecar(io::load_document(path, ""), log); }
+
+void read_sidecar(const io::Document& doc, Log& log) {
+  const std::string path = doc.source;
   const io::Node root(doc);
   if (!root.is_object()) root.fail("expected a gaitkit.simlog/1 object");
   if (!root.has("schema") || !root["schema"].is_string() || root["schema"].string() != "gaitkit.simlog/1")

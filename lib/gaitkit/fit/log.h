@@ -142,6 +142,8 @@ Log parse_log(const std::string& text, const std::string& source, const LogMap& 
 Log read_log(const std::string& path, const ReadOptions& opt);
 /// Reads the robot and the walk of a gait-sim sidecar (the controller block is ignored).
 void read_sidecar(const std::string& path, Log& log);
+/// The same from a parsed sidecar document (its source names it in messages).
+void read_sidecar(const io::Document& doc, Log& log);
 
 /// A log built in memory from simulator ticks (tests, benchmarks): the same signals
 /// gait-sim's CSV carries.

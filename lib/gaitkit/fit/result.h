@@ -71,6 +71,13 @@ struct FitResult {
   /// the reported std is the larger. Empty: no bootstrap (singular problem).
   std::vector<double> block_bootstrap_ratio;
   double block_bootstrap_s = 0;        ///< its block length, s
+  /// Per parameter: the split-window test's distance between the estimates of the push
+  /// response and of the rest, in combined standard deviations (empty: not tested).
+  std::vector<double> window_split_z;
+  /// Several logs: the between-log chi2 of the linearised per-log estimates, its degrees
+  /// of freedom (0: not tested) and the scale factor applied to the stds (>= 1).
+  double consistency_chi2 = 0, consistency_scale = 1;
+  int consistency_dof = 0;
   std::vector<double> start_costs;     ///< stage-1 cost of every start
   std::vector<std::string> notes;      ///< why something is not identified, assumptions
   std::vector<std::string> warnings;   ///< what the user must know (also in notes): gait-fit prints them on stderr
