@@ -34,6 +34,39 @@ TEST(GaitSimCli, RunWritesLogSidecarAndSummary) {
   EXPECT_EQ(log.substr(0, log.find('\n')), sim::log_header());
 }
 
+TEST(GaitSimCli, SidecarRecordsTheExecutedWalk) {
+  // the shipped 30 N s push makes the combined strategy step: the sidecar's executed block
+  // has the final walk (the summary's modified steps applied) and one time per re-plan
+  test::TempDir tmp;
+  const auto src = test::source_dir();
+  const auto r = test::run(sim_tool() + " run " + (src / "data/plans/shortwalk.json").string() + " --robot " +
+                           (src / "data/robots/robot.json").string() + " --push " +
+                           (src / "data/pushes/forward.json").string() + " -o " + (tmp / "log.csv").string() +
+                           " --summary " + (tmp / "s.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Json meta = io::Json::parse(test::read_file(tmp / "log.csv.meta.json"));
+  const io::Json summary = io::Json::parse(test::read_file(tmp / "s.json"));
+  ASSERT_TRUE(meta.contains("executed"));
+  const io::Json& ex = meta["executed"];
+  ASSERT_FALSE(summary["modified_steps"].empty());
+  for (const auto& m : summary["modified_steps"]) {
+    const int i = m["index"].get<int>();
+    for (int a = 0; a < 2; ++a)
+      EXPECT_NEAR(ex["walk"]["steps"][std::size_t(i)]["position"][std::size_t(a)].get<double>(),
+                  meta["walk"]["steps"][std::size_t(i)]["position"][std::size_t(a)].get<double>() +
+                      m["delta"][std::size_t(a)].get<double>(),
+                  1e-12);
+  }
+  ASSERT_FALSE(ex["replan_times_s"].empty());
+  double last = 0;
+  for (const auto& t : ex["replan_times_s"]) {
+    EXPECT_GT(t.get<double>(), last);  // increasing, inside the walk
+    last = t.get<double>();
+  }
+  // the executed walk reads back as a walk
+  EXPECT_NO_THROW(io::parse_document(ex["walk"].dump(), "executed", "footsteps"));
+}
+
 TEST(GaitSimCli, BadInputExits2WithMessage) {
   test::TempDir tmp;
   const std::string walkp = (test::source_dir() / "data/plans/straight.json").string();

@@ -9,6 +9,7 @@
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/feasibility.h"
+#include "gaitkit/sim/support.h"
 #include "support/plans.h"
 #include "support/test_support.h"
 
@@ -34,6 +35,25 @@ std::vector<std::string> kinds(const sim::Feasibility& f) {
 }
 
 }  // namespace
+
+TEST(Support, ProjectionAtIsTheAffineMapOfProject) {
+  // a yawed hull of two soles: inside, beyond an edge, beyond a vertex
+  const sim::Polygon poly = sim::Polygon::hull({{0, 0}, {0.2, 0.02}, {0.25, 0.15}, {0.05, 0.2}, {-0.04, 0.1}});
+  std::size_t edges = 0, vertices = 0, inside = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector2d p(-0.3 + 0.9 * double((i * 37) % 400) / 400.0, -0.3 + 0.9 * double((i * 91) % 400) / 400.0);
+    const sim::Affine2 m = poly.projection_at(p);
+    EXPECT_LT((m.A * p + m.b - poly.project(p)).norm(), 1e-12) << p.transpose();
+    // the map is the derivative: a small move of p moves the projection by A
+    const Eigen::Vector2d d(1e-7, -0.6e-7);
+    EXPECT_LT((poly.project(p + d) - poly.project(p) - m.A * d).norm(), 1e-12) << p.transpose();
+    const double rank = m.A.trace();  // 2 inside, 1 on an edge (projector), 0 at a vertex
+    (rank > 1.5 ? inside : rank > 0.5 ? edges : vertices)++;
+  }
+  EXPECT_GT(inside, 0u);
+  EXPECT_GT(edges, 0u);
+  EXPECT_GT(vertices, 0u);
+}
 
 TEST(Feasibility, TheShippedWalksAreFeasibleOnBothSoles) {
   const robot::Robot rob = robot::load_robot(data("robots/robot.json"));

@@ -61,9 +61,11 @@ TEST(FitSignals, MeasuredZmpAgreesWithTheSimulator) {
     for (std::size_t a = 0; a < 2; ++a) max_diff = std::max(max_diff, std::abs(z[2 * k + a] - s.ticks[k].p_meas[a]));
   std::printf("measured ZMP: max |fit - sim| = %.3g m over %zu ticks\n", max_diff, s.ticks.size());
   EXPECT_LE(max_diff, 1e-12);
-  // without the walk there are no foot positions: an error in the words of the log
+  // without the walk (planned or executed) there are no foot positions: an error in the
+  // words of the log
   fit::Log no_walk = s.log;
   no_walk.walk.reset();
+  no_walk.executed_walk.reset();
   const std::string e = input_error([&] { (void)fit::measured_zmp(no_walk, "test"); });
   EXPECT_NE(e.find("needs the walk"), std::string::npos) << e;
   EXPECT_EQ(e.find("--"), std::string::npos) << e;

@@ -170,6 +170,22 @@ void use_block_bootstrap(FitResult& res, CovarianceOut& cov) {
 constexpr double kWhitenessLimit = 0.8;
 constexpr double kMaxConsistencyScale = 3.0;
 
+// The model reproduces the data to rounding (e.g. a replay of a logged deterministic
+// signal): residual RMS below 1e-9 of the measured RMS in every channel of every log.
+bool exact_fit(const FitResult& res) {
+  const std::size_t C = res.channels.size();
+  for (const auto& l : res.logs)
+    for (std::size_t c = 0; c < C && c < l.residual_rms.size(); ++c) {
+      double ss = 0;
+      std::size_t cnt = 0;
+      for (std::size_t k = c; k < l.measured.size(); k += C) ss += l.measured[k] * l.measured[k], ++cnt;
+      const double rms = std::sqrt(ss / double(std::max<std::size_t>(1, cnt)));
+      if (!(l.residual_rms[c] <= 1e-9 * rms)) return false;
+    }
+  return true;
+}
+
+
 // Consistency between logs (several logs sharing the parameters): each log's estimate,
 // linearised about the joint fit (theta_i = theta - H_i^-1 g_i over its blocks), against
 // its own precision, chi2 = sum_i g_i^T H_i^+ g_i / s^2 with sum_i rank(H_i) - P degrees
@@ -179,7 +195,7 @@ constexpr double kMaxConsistencyScale = 3.0;
 // measurements); above kMaxConsistencyScale^2 the logs disagree and nothing is reported
 // (check_adequacy).
 void between_log_consistency(FitResult& res, CovarianceOut& cov) {
-  if (res.logs.size() < 2 || cov.blocks.empty()) return;
+  if (res.logs.size() < 2 || cov.blocks.empty() || exact_fit(res)) return;
   const long P = cov.cov.rows();
   std::vector<Eigen::MatrixXd> H(res.logs.size(), Eigen::MatrixXd::Zero(P, P));
   std::vector<Eigen::VectorXd> g(res.logs.size(), Eigen::VectorXd::Zero(P));
@@ -211,6 +227,7 @@ constexpr double kWindowSigmas = 4.0;
 
 void check_adequacy(FitResult& res, const CovarianceOut& cov, const Phys& ph, std::vector<bool>& ident) {
   const std::size_t n = ident.size();
+  if (exact_fit(res)) return;  // rounding noise: neither white nor informative, nothing to test
   if (res.residual_autocorrelation > kWhitenessLimit) {
     std::ostringstream o;
     o << "the model does not explain the data: the residuals are strongly coloured (lag-1 autocorrelation "

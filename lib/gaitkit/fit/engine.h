@@ -348,14 +348,10 @@ Outcome<P> run_stages(Setup<P>& s, const CommonOptions& opt, std::vector<LogRepo
   std::stable_sort(ranked.begin(), ranked.end());
   double best = INFINITY;
   Start<P> best_start;
-  const std::size_t runs = std::min(s.max_starts, ranked.size());
-  for (std::size_t r = 0; r < runs; ++r) {
-    const Start<P>& st = s.starts[ranked[r].second];
-    if (!std::isfinite(ranked[r].first)) continue;
+  // one stage-1 run from st; the best usable one is kept
+  auto refine = [&](const Start<P>& st, const std::string& label) {
     if (s.set_shape) s.set_shape(st.shape);
-    std::ostringstream w;
-    w << what << " stage 1, start " << r + 1 << "/" << runs;
-    Solved<P> sol = solve<P>(s.trajs, st.theta, s.bounds, Loss{LossKind::Trivial, 1}, opt, w.str());
+    Solved<P> sol = solve<P>(s.trajs, st.theta, s.bounds, Loss{LossKind::Trivial, 1}, opt, label);
     out.total_iterations += iterations_of(sol.summary);
     out.start_costs.push_back(sol.summary.final_cost);
     if (sol.summary.IsSolutionUsable() && sol.summary.final_cost < best) {
@@ -363,21 +359,18 @@ Outcome<P> run_stages(Setup<P>& s, const CommonOptions& opt, std::vector<LogRepo
       best_start.theta = sol.theta();
       best_start.shape = st.shape;
     }
+  };
+  const std::size_t runs = std::min(s.max_starts, ranked.size());
+  for (std::size_t r = 0; r < runs; ++r) {
+    if (!std::isfinite(ranked[r].first)) continue;
+    std::ostringstream w;
+    w << what << " stage 1, start " << r + 1 << "/" << runs;
+    refine(s.starts[ranked[r].second], w.str());
   }
   if (!std::isfinite(best)) throw NumericalError(what + ": no start gave a finite cost (the model diverges)");
   if (s.mirror) {
     const Start<P> found = best_start;
-    for (const Start<P>& st : s.mirror(found)) {
-      if (s.set_shape) s.set_shape(st.shape);
-      Solved<P> sol = solve<P>(s.trajs, st.theta, s.bounds, Loss{LossKind::Trivial, 1}, opt, what + " stage 1, mirrored start");
-      out.total_iterations += iterations_of(sol.summary);
-      out.start_costs.push_back(sol.summary.final_cost);
-      if (sol.summary.IsSolutionUsable() && sol.summary.final_cost < best) {
-        best = sol.summary.final_cost;
-        best_start.theta = sol.theta();
-        best_start.shape = st.shape;
-      }
-    }
+    for (const Start<P>& st : s.mirror(found)) refine(st, what + " stage 1, mirrored start");
   }
   out.stage1_cost = best;
   out.shape = best_start.shape;
