@@ -23,7 +23,11 @@
 //     problem) or a flat raw F_ext (the cut-off);
 //   - the Jacobian is rank deficient (the covariance is singular), naming the parameter
 //     that spans the null space;
-//   - its relative standard deviation exceeds CommonOptions::max_relative_std.
+//   - its relative standard deviation exceeds CommonOptions::max_relative_std;
+//   - the model does not explain the data (engine.cpp, check_adequacy): strongly coloured
+//     residuals, estimates that depend on the fitted window, logs that disagree.
+// The reported std is the larger of the model-based one and a linearised block bootstrap's,
+// scaled up when several logs scatter more than their precisions allow.
 #include <string>
 #include <vector>
 
