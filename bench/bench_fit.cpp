@@ -4,7 +4,8 @@
 //   BM_FitJoint10s     the joint problem (default target: the logged ZMP command, replay of
 //                      estimator + feedback from the sensors): multi-start, two stages,
 //                      covariance. Target <= 1 s.
-//   BM_FitJoint10sZmp  the joint problem against the measured ZMP from the ankle wrenches.
+//   BM_FitJoint10sZmp  the joint problem against the measured ZMP from the ankle wrenches
+//                      (saturated to the support of the executed walk). Target <= 1 s.
 //   BM_FitJoint10sCom  the joint problem against the COG (closed loop, multiple shooting).
 //   BM_FitLpf10s, BM_FitPoles10s  the two equation/output-error sub-problems.
 //   BM_ReadLog10s      parsing the 10 s gait-sim CSV (61 columns) into signals.
@@ -58,9 +59,9 @@ const Data& data10s() {
     const auto push = sim::sim_push_from_document(io::parse_document(js, "push.json", "push"), "push.json",
                                                   plan::plan_analytic(walk));
     std::vector<sim::Tick> ticks;
-    sim::simulate(walk, robot, push, cfg, [&](const sim::Tick& t) { ticks.push_back(t); });
+    const sim::SimResult res = sim::simulate(walk, robot, push, cfg, [&](const sim::Tick& t) { ticks.push_back(t); });
     Data out;
-    out.log = fit::log_from_ticks(ticks, robot, walk, "bench");
+    out.log = fit::log_from_ticks(ticks, robot, walk, "bench", &res.final_walk, res.replan_times);
     // the same log as gait-sim writes it
     const std::string path = (std::filesystem::temp_directory_path() / "gaitkit-bench-fit.csv").string();
     {
