@@ -32,3 +32,13 @@ set_tests_properties(consumer_configure PROPERTIES DEPENDS install_tree FIXTURES
 set_tests_properties(install_tree PROPERTIES FIXTURES_SETUP consumer_inst)
 set_tests_properties(consumer_build PROPERTIES FIXTURES_SETUP consumer_bin FIXTURES_REQUIRED consumer_cfg)
 set_tests_properties(consumer_run PROPERTIES FIXTURES_REQUIRED consumer_bin)
+
+# The identification study on a small case (lib/gaitkit/fit/README.md): one seed of every
+# truth and push, 1 and 2 logs jointly; fails on any confident wrong value (exit 1).
+find_program(GAITKIT_PYTHON3 python3)
+if(GAITKIT_PYTHON3)
+  add_test(NAME fit_study_quick
+    COMMAND ${GAITKIT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fit-study --quick --build ${PROJECT_BINARY_DIR}
+            -o ${PROJECT_BINARY_DIR}/fit-study-quick)
+  set_tests_properties(fit_study_quick PROPERTIES TIMEOUT 600)
+endif()
