@@ -94,11 +94,13 @@ void declare_scoped(const Subcommands& sub, Args& a) {
   using io::cli::non_negative;
   CLI::App *lpf = sub[0], *poles = sub[1], *joint = sub[2];
   lpf->add_option("--target", a.target, "auto, fext (the filtered F_ext) or pdis (its ZMP equivalent p_dis)");
-  joint->add_option("--target", a.target, "auto (zmp_cmd if logged, else zmp, else com) or a list of zmp_cmd|zmp, com");
+  joint->add_option("--target", a.target,
+                    "auto (zmp_cmd if logged, else zmp, else com) or a list of zmp_cmd|zmp, com; zmp and com: the "
+                    "command saturated to the support polygon of the executed walk (the sidecar's, else --walk)");
   joint->add_option("--zmp-lag", a.zmp_lag, "--target zmp: samples from a ZMP command to its measurement (gait-sim: 1)")
       ->check(io::cli::integer_at_least(0));
   joint->add_option("--zmp-source", a.zmp_source,
-                    "--target zmp: measured ZMP from the ankle wrenches and the walk's contacts (wrenches), the log's "
+                    "--target zmp: measured ZMP from the ankle wrenches and the executed walk's contacts (wrenches), the log's "
                     "zmp columns (log), or auto (wrenches when the walk is known)")
       ->check(CLI::IsMember({"auto", "wrenches", "log"}));
   joint->add_option("--shooting", a.shooting,
