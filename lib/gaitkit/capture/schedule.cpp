@@ -1,0 +1,67 @@
+#include "gaitkit/capture/schedule.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gaitkit/io/error.h"
+#include "gaitkit/sim/contact.h"
+
+namespace gaitkit::capture {
+
+CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& plan, const robot::Robot& robot,
+                                 double t0, const CaptureLimits& limits) {
+  const auto& segs = plan.segments();
+  if (!(t0 >= plan.t_begin() && t0 < plan.t_end()))
+    throw InputError("capturability: t = " + std::to_string(t0) + " s is outside the walk");
+  CaptureSchedule s;
+  s.t0 = t0;
+  s.max_step = limits.max_step;
+  const std::size_t first = plan.segment_at(t0);
+  s.omega = segs[first].spec.omega;
+  for (std::size_t i = first; i < segs.size(); ++i)
+    if (std::abs(segs[i].spec.omega - s.omega) > 1e-12 * s.omega)
+      throw InputError("capturability: the COG height changes over the walk (the capture point needs one omega)");
+  const plan::PlanState st = plan.at(t0);
+  for (int a = 0; a < 2; ++a) s.xi0(a) = st.axis[a].x + st.axis[a].v / s.omega;
+  const std::size_t n = walk.steps.size();
+  for (std::size_t i = first; i < segs.size(); ++i) {
+    const double b = i == first ? t0 : segs[i].t_start;
+    const double e = i + 1 < segs.size() ? segs[i + 1].t_start : plan.t_end();
+    std::vector<int> feet = sim::feet_in_contact(segs[i], i, n);
+    // a landing: a double support onto a foot that was in the air (not the weight shift
+    // onto the second foot of the initial rest)
+    const auto on_before = [&](int step) {
+      const std::vector<int> prev = sim::feet_in_contact(segs[i - 1], i - 1, n);
+      return std::find(prev.begin(), prev.end(), step) != prev.end();
+    };
+    if (i == first) s.stance = feet;
+    else if (segs[i].spec.phase == plan::Phase::DS && !on_before(segs[i].spec.step)) s.landings.push_back(segs[i].spec.step);
+    if (e > b) s.pieces.push_back({b, e, std::move(feet)});
+  }
+  const std::vector<double> land = sim::landing_times(plan, n);
+  s.feet.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ScheduleFoot& f = s.feet[k];
+    const plan::Step& step = walk.steps[k];
+    f.nominal = step.position.head<2>();
+    f.landing = land[k];
+    const sim::Polygon sole = sim::sole_polygon(robot, step);
+    for (int a = 0; a < 2; ++a) f.sole[a] = {INFINITY, -INFINITY};
+    for (const auto& v : sole.vertices())
+      for (int a = 0; a < 2; ++a)
+        f.sole[a] = {std::min(f.sole[a][0], v(a) - f.nominal(a)), std::max(f.sole[a][1], v(a) - f.nominal(a))};
+    for (int a = 0; a < 2; ++a) f.range[a] = {f.nominal(a), f.nominal(a)};
+  }
+  // a step may move when it lands after t0 and no sooner than the lock (the closed loop:
+  // locked when landing - t < lock; 1 ns of slack keeps the envelope on the permissive side)
+  for (int k : s.landings) {
+    ScheduleFoot& f = s.feet[std::size_t(k)];
+    f.moves = f.landing - t0 >= limits.lock - 1e-9;
+    if (!f.moves) continue;
+    const double d = limits.max_deviation ? *limits.max_deviation : INFINITY;
+    for (int a = 0; a < 2; ++a) f.range[a] = {f.nominal(a) - d, f.nominal(a) + d};
+  }
+  return s;
+}
+
+}  // namespace gaitkit::capture
