@@ -22,7 +22,7 @@ bool same_cell(const gaitkit::sim::SweepCell& a, const gaitkit::sim::SweepCell& 
          same_number(a.lpf_cutoff, b.lpf_cutoff) && poles && a.strategy == b.strategy && a.recovered == b.recovered &&
          a.fall_time.has_value() == b.fall_time.has_value() && (!a.fall_time || same_number(*a.fall_time, *b.fall_time)) &&
          same_number(a.peak_zmp_deviation, b.peak_zmp_deviation) && a.modified_steps == b.modified_steps &&
-         a.replans == b.replans;
+         a.replans == b.replans && a.capturable_steps == b.capturable_steps;
 }
 
 }  // namespace
@@ -37,7 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!fuzz::expected_errors_only([&] { again = sim::parse_sweep_part(text, "again.csv"); }))
       fuzz::property_failed("a part written back does not read", text.substr(0, 300));
     bool same = again.fingerprint == part.fingerprint && again.cells == part.cells && again.shard == part.shard &&
-                again.complete == part.complete && again.rows.size() == part.rows.size();
+                again.complete == part.complete && again.rows.size() == part.rows.size() &&
+                again.columns.capturability == part.columns.capturability;
     for (std::size_t k = 0; same && k < part.rows.size(); ++k) same = same_cell(part.rows[k], again.rows[k]);
     if (!same) fuzz::property_failed("a part written back reads differently", text.substr(0, 300));
     if (part.complete && part.shard.count == 1 && sim::merge_sweep_parts({part}).size() != part.cells)

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "support/test_support.h"
@@ -76,6 +77,56 @@ TEST(SweepShards, MergedShardsAreTheUnshardedMapByteForByte) {
   }
   // the parts of one sweep share its fingerprint whatever the thread count
   EXPECT_EQ(fingerprint(tmp / "part-3-0.csv"), fingerprint(tmp / "part-7-6.csv"));
+}
+
+// --capturability: one more column, capturable_steps (an integer <= --capture-steps or
+// empty); the same column in parts and the merged map; early stop does not change it; the
+// column is part of the sweep (no merge with the parts of the sweep without it).
+TEST(SweepShards, CapturabilityColumnShardsMergesAndEarlyStops) {
+  test::TempDir tmp;
+  auto r = test::run(sweep("--capturability -o " + q(tmp / "map.csv")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string map = test::read_file(tmp / "map.csv");
+  const auto rows = lines(map);
+  ASSERT_EQ(rows.size(), 97u);
+  EXPECT_EQ(rows[0].substr(rows[0].rfind(',') + 1), "capturable_steps");
+  std::set<std::string> values;
+  for (std::size_t k = 1; k < rows.size(); ++k) values.insert(rows[k].substr(rows[k].rfind(',') + 1));
+  for (const auto& v : values) EXPECT_TRUE(v.empty() || (v.size() == 1 && v[0] >= '0' && v[0] <= '3')) << v;
+  EXPECT_TRUE(values.count("")) << "a 60 N s push at these onsets is not capturable";
+  EXPECT_GE(values.size(), 3u);
+  // the same push in both strategies: the same envelope
+  for (std::size_t k = 1; k + 1 < rows.size(); k += 2)
+    EXPECT_EQ(rows[k].substr(rows[k].rfind(',')), rows[k + 1].substr(rows[k + 1].rfind(',')));
+  r = test::run(sweep("--capturability --full-length -o " + q(tmp / "full.csv")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_file(tmp / "full.csv"), map);
+  for (int i = 0; i < 2; ++i) {
+    r = test::run(sweep("--capturability --shard " + std::to_string(i) + "/2 -o " + q(tmp / ("p" + std::to_string(i) + ".csv"))));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(lines(test::read_file(tmp / "p0.csv"))[1], "cell," + rows[0]);
+  r = test::run(sim_tool() + " merge " + q(tmp / "p0.csv") + " " + q(tmp / "p1.csv") + " -o " + q(tmp / "merged.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::read_file(tmp / "merged.csv"), map);
+  // a part of the sweep without the column does not merge with these
+  r = test::run(sweep("--shard 1/2 -o " + q(tmp / "plain1.csv")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run(sim_tool() + " merge " + q(tmp / "p0.csv") + " " + q(tmp / "plain1.csv") + " -o " + q(tmp / "bad.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("another sweep"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "bad.csv"));
+  // fewer steps allowed: capturable with no more than that, or not at all
+  r = test::run(sweep("--capturability --capture-steps 0 -o " + q(tmp / "zero.csv")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto zero = lines(test::read_file(tmp / "zero.csv"));
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const std::string a = rows[k].substr(rows[k].rfind(',') + 1), b = zero[k].substr(zero[k].rfind(',') + 1);
+    EXPECT_EQ(b, a == "0" ? "0" : "") << k;
+  }
+  r = test::run(sweep("--capture-steps 2 -o " + q(tmp / "x.csv")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--capture-steps: only with --capturability"), std::string::npos) << r.err;
 }
 
 TEST(SweepShards, NoFallIsAnEmptyFallTime) {

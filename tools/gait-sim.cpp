@@ -183,8 +183,10 @@ struct SweepCommand {
   std::string profile = "rectangle", shard_text;
   int ref_step = 3;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  bool quiet = false, full_length = false, resume = false;
+  bool quiet = false, full_length = false, resume = false, capturability = false;
   double progress_interval = 10;
+  int capture_steps = 3;
+  CLI::Option* capture_steps_option = nullptr;
 
   void add(CLI::App* sweep) {
     c.add(sweep, true);
@@ -202,6 +204,13 @@ struct SweepCommand {
     sweep->add_flag("--resume", resume,
                     "continue from OUTPUT.resume, the state an interrupted run (SIGINT, SIGTERM) saved: run only the "
                     "missing cells");
+    sweep->add_flag("--capturability", capturability,
+                    "also write capturable_steps per cell: the smallest N <= --capture-steps with which the push is "
+                    "N-step capturable for the LIPM under the controller's limits (--max-deviation, --lock, the soles, "
+                    "the walk's timing), whatever the controller; empty when it is not");
+    capture_steps_option = sweep->add_option("--capture-steps", capture_steps, "N_max of --capturability")
+        ->check(io::cli::integer_at_least(0))
+        ->capture_default_str();
     sweep->add_flag("--full-length", full_length, "run every cell to its end or fall (no early stop; the same map)");
     sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
     sweep->add_option("--progress-interval", progress_interval,
@@ -240,6 +249,9 @@ struct SweepCommand {
     io::for_flag("--dt", [&] { sim::check_control_period(plan, c.dt); });
     io::for_flag("--onset", [&] { sim::check_sweep_onsets(plan, axes); });
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
+    if (capture_steps_option->count() > 0 && !capturability)
+      throw InputError("--capture-steps: only with --capturability");
+    if (capturability) axes.capturability = capture_steps;
     return axes;
   }
 
@@ -278,7 +290,7 @@ struct SweepCommand {
     if (!quiet) progress.finish();
     cells.insert(cells.end(), fresh.begin(), fresh.end());
     std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
-    sim::SweepPart part{fingerprint, total, shard, true, std::move(cells), map_out};
+    sim::SweepPart part{fingerprint, total, shard, true, sim::SweepColumns::of(axes), std::move(cells), map_out};
     if (const int sig = io::InterruptScope::signal()) {
       part.complete = false;
       const std::size_t n = part.rows.size(), of = sim::shard_cells(total, shard).size();
@@ -297,7 +309,7 @@ struct SweepCommand {
     if (sharded)
       sim::write_sweep_part(part, out);
     else
-      sim::write_sweep_csv(part.rows, out);
+      sim::write_sweep_csv(part.rows, out, part.columns);
     out.commit();
     if (map_out != "-") std::filesystem::remove(state_path);
     return 0;
@@ -320,7 +332,7 @@ struct MergeCommand {
     for (const auto& p : parts) loaded.push_back(sim::load_sweep_part(p));
     const std::vector<sim::SweepCell> cells = sim::merge_sweep_parts(loaded);
     io::OutputFile out(map_out);
-    sim::write_sweep_csv(cells, out);
+    sim::write_sweep_csv(cells, out, loaded.front().columns);
     out.commit();
     return 0;
   }

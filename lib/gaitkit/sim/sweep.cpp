@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "gaitkit/capture/envelope.h"
 #include "gaitkit/io/csv.h"
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/text.h"
@@ -194,6 +195,11 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
     const ClosedLoop probe(walk, robot, base);
     run_options.margins = std::make_shared<const DecisionMargins>(walk, plan, robot, base.dt, probe.n_ticks(), 0, true);
   }
+  // the envelope's limits are the controller's (capture/schedule.h)
+  capture::CaptureLimits limits;
+  limits.max_deviation = base.max_deviation;
+  limits.lock = base.lock;
+  if (axes.capturability) limits.max_steps = *axes.capturability;
   const unsigned threads = std::max(1u, options.threads);
   const std::vector<Unit> units = work_units(axes, base, t_ref, indices, threads);
   std::vector<std::optional<SweepCell>> cells(indices.size());
@@ -230,6 +236,7 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
           c.peak_zmp_deviation = res.peak_zmp_deviation;
           c.modified_steps = int(res.modified_steps.size());
           c.replans = res.replans;
+          if (axes.capturability) c.capturable_steps = capture::push_capturability(walk, plan, robot, s.push, s.cfg.dt, limits);
           cells[slot] = c;
           const std::size_t d = ++done;
           if (options.progress) {
@@ -272,7 +279,11 @@ const char* const kSweepHeader =
     "impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
     "fall_time_s,peak_zmp_deviation_m,modified_steps,replans";
 
-void write_sweep_row(io::CsvWriter& w, const SweepCell& c) {
+std::string sweep_header(const SweepColumns& columns) {
+  return std::string(kSweepHeader) + (columns.capturability ? ",capturable_steps" : "");
+}
+
+void write_sweep_row(io::CsvWriter& w, const SweepCell& c, const SweepColumns& columns) {
   w.num(c.impulse).num(c.onset).num(c.direction_deg).num(c.duration).num(c.lpf_cutoff);
   for (const auto& p : c.poles) w.num(p.real());
   w.text(to_string(c.strategy)).integer(c.recovered ? 1 : 0);
@@ -281,12 +292,17 @@ void write_sweep_row(io::CsvWriter& w, const SweepCell& c) {
   else
     w.text("");
   w.num(c.peak_zmp_deviation).integer(c.modified_steps).integer(c.replans);
+  if (!columns.capturability) return;
+  if (c.capturable_steps)
+    w.integer(*c.capturable_steps);
+  else
+    w.text("");
 }
 
-void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out) {
-  io::CsvWriter w(out, kSweepHeader);
+void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out, const SweepColumns& columns) {
+  io::CsvWriter w(out, sweep_header(columns));
   for (const auto& c : cells) {
-    write_sweep_row(w, c);
+    write_sweep_row(w, c, columns);
     w.end_row();
   }
   w.flush();

@@ -33,6 +33,10 @@ struct SweepAxes {
   std::vector<Strategy> strategy{Strategy::Combined};
   int reference_step = 3;                  ///< onsets are relative to the SS on this step
   Profile profile = Profile::Rectangle;
+  /// N_max: every cell also reports capturable_steps, the smallest N <= N_max with which its
+  /// push is N-step capturable under the controller's limits (capture/envelope.h); empty: no
+  /// such column. (Not an axis, but it changes the map, so it is part of the sweep's identity.)
+  std::optional<int> capturability;
 };
 
 struct SweepCell {
@@ -45,6 +49,7 @@ struct SweepCell {
   double peak_zmp_deviation = 0;
   int modified_steps = 0;
   int replans = 0;
+  std::optional<int> capturable_steps;  ///< with SweepAxes::capturability; empty: not capturable within N_max
 };
 
 /// Linearly spaced values "a:b:n" (n >= 1) or a comma list (InputError otherwise).
@@ -92,9 +97,17 @@ std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot
                                  const SimConfig& base, unsigned threads,
                                  const std::function<void(std::size_t, std::size_t)>& progress = {});
 
-extern const char* const kSweepHeader;
+/// Which columns a map has: the outcome of each run, and the envelope's capturable_steps
+/// when the sweep was asked for it (SweepAxes::capturability).
+struct SweepColumns {
+  bool capturability = false;
+  static SweepColumns of(const SweepAxes& a) { return {a.capturability.has_value()}; }
+};
+extern const char* const kSweepHeader;  ///< the outcome columns, which every map has
+/// The map's header: kSweepHeader, then capturable_steps when the map has it.
+std::string sweep_header(const SweepColumns& columns);
 /// One map row (no newline), as write_sweep_csv writes it.
-void write_sweep_row(io::CsvWriter& w, const SweepCell& c);
-void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out);
+void write_sweep_row(io::CsvWriter& w, const SweepCell& c, const SweepColumns& columns);
+void write_sweep_csv(const std::vector<SweepCell>& cells, io::OutputFile& out, const SweepColumns& columns);
 
 }  // namespace gaitkit::sim

@@ -47,7 +47,8 @@ io::Json axes_json(const SweepAxes& a) {
   for (Strategy s : a.strategy) strategies.push_back(to_string(s));
   return {{"impulse_ns", a.impulse},  {"onset_s", a.onset},       {"direction_deg", a.direction_deg},
           {"duration_s", a.duration}, {"lpf_cutoff_radps", a.lpf_cutoff}, {"poles", poles},
-          {"strategy", strategies},   {"reference_step", a.reference_step}, {"profile", profile_name(a.profile)}};
+          {"strategy", strategies},   {"reference_step", a.reference_step}, {"profile", profile_name(a.profile)},
+          {"capturability_max_steps", a.capturability ? io::Json(*a.capturability) : io::Json(nullptr)}};
 }
 
 [[noreturn]] void fail_at(const std::string& source, std::size_t line, const std::string& what) {
@@ -68,7 +69,7 @@ bool parse_whole(std::string_view s, T& v) {
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-std::string part_header() { return std::string("cell,") + kSweepHeader; }
+std::string part_header(const SweepColumns& columns) { return "cell," + sweep_header(columns); }
 
 // "1, 4, 7, ..." (the first few of the cells)
 std::string first_cells(const std::vector<std::size_t>& cells) {
@@ -98,10 +99,10 @@ std::string sweep_fingerprint(const plan::Footsteps& walk, const robot::Robot& r
 std::string sweep_part_text(const SweepPart& part) {
   io::CsvWriter w("# " + std::string(kSweepPartSchema) + " fingerprint=" + part.fingerprint +
                   " cells=" + std::to_string(part.cells) + " shard=" + to_string(part.shard) +
-                  " state=" + (part.complete ? "complete" : "partial") + "\n" + part_header());
+                  " state=" + (part.complete ? "complete" : "partial") + "\n" + part_header(part.columns));
   for (const auto& c : part.rows) {
     w.integer(static_cast<long long>(c.index));
-    write_sweep_row(w, c);
+    write_sweep_row(w, c, part.columns);
     w.end_row();
   }
   return w.text();
@@ -156,13 +157,16 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
       fail_at(source, 1, "state: expected complete or partial, got " + quoted(state));
     part.complete = state == "complete";
   }
-  if (!next_line(line) || line != part_header()) fail_at(source, 2, "expected the header " + part_header());
+  const bool have_line = next_line(line);
+  if (have_line && line == part_header({true})) part.columns.capturability = true;
+  else if (!have_line || line != part_header({false}))
+    fail_at(source, 2, "expected the header " + part_header({false}) + " (with ,capturable_steps at the end for a sweep --capturability)");
   // rows
   static const char* const kColumns[] = {"cell", "impulse_ns", "onset_s", "direction_deg", "duration_s",
                                          "lpf_cutoff_radps", "pole1_re", "pole2_re", "pole3_re", "strategy",
                                          "recovered", "fall_time_s", "peak_zmp_deviation_m", "modified_steps",
-                                         "replans"};
-  constexpr std::size_t kFields = sizeof kColumns / sizeof kColumns[0];
+                                         "replans", "capturable_steps"};
+  const std::size_t kFields = sizeof kColumns / sizeof kColumns[0] - (part.columns.capturability ? 0 : 1);
   std::vector<std::string_view> f;
   while (next_line(line)) {
     if (line.empty() && pos >= text.size()) break;
@@ -213,6 +217,7 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
     c.peak_zmp_deviation = number(12);
     c.modified_steps = count(13);
     c.replans = count(14);
+    if (part.columns.capturability && !f[15].empty()) c.capturable_steps = count(15);
     part.rows.push_back(c);
   }
   if (part.complete) {
@@ -243,6 +248,10 @@ std::vector<SweepCell> merge_sweep_parts(const std::vector<SweepPart>& parts) {
     if (p.fingerprint != first.fingerprint || p.cells != first.cells)
       throw InputError(p.source + ": a part of another sweep (fingerprint " + p.fingerprint + "; " + first.source +
                        " has " + first.fingerprint + ")");
+    if (p.columns.capturability != first.columns.capturability)
+      throw InputError(p.source + ": a part " + (p.columns.capturability ? "with" : "without") +
+                       " capturable_steps (" + first.source + " is " + (first.columns.capturability ? "with" : "without") +
+                       "): a part of another sweep");
     if (p.shard.count != first.shard.count)
       throw InputError(p.source + ": shard " + to_string(p.shard) + ", but " + first.source + " is a shard of " +
                        std::to_string(first.shard.count));

@@ -7,7 +7,8 @@
 // scripts/plot-map skip the '#' line) with one comment line on top:
 //
 //   # gaitkit.sweeppart/1 fingerprint=<16 hex digits> cells=<cells of the sweep> shard=<i>/<N> state=<complete|partial>
-//   cell,impulse_ns,onset_s,...,replans        the map's header, the cell index first
+//   cell,impulse_ns,onset_s,...,replans        the map's header, the cell index first (and
+//                                               capturable_steps last when the sweep has it)
 //   <cell>,<the map's row of that cell>        one row per cell held, by increasing cell
 //
 // state=complete: the rows are exactly the cells of shard i/N (i, i + N, i + 2N, ... below
@@ -36,6 +37,7 @@ struct SweepPart {
   std::size_t cells = 0;    ///< cells of the whole sweep
   Shard shard;
   bool complete = false;
+  SweepColumns columns;         ///< from the header line
   std::vector<SweepCell> rows;  ///< by increasing index, each in the shard
   std::string source = "<part>";
 };
