@@ -370,7 +370,10 @@ int main(int argc, char** argv) {
         "Example:\n"
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
         "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
-        "  scripts/plot-map map.csv map.png");
+        "  scripts/plot-map map.csv map.png\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback --capturability -q -o map.csv\n"
+        "  scripts/plot-map map.csv map.png    # with the capturability envelope's boundary");
     sweep.add(sweep_app);
     CLI::App* merge_app = app.add_subcommand("merge", "the map of a sharded sweep from its parts");
     merge_app->footer(
