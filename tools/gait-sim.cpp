@@ -45,6 +45,7 @@ struct Common {
   std::string poles, strategy = "combined";
   bool limit = false;
   double max_dev = 0.25;
+  double min_swing = 0.4, max_step_time = 1.0, timing_weight = 1.0;
   int window = 3;
   std::uint64_t seed = 1;
 
@@ -56,10 +57,18 @@ struct Common {
     app->add_option("--poles", poles, "feedback poles a,b,c (default -0.5,-omega,-20)");
     app->add_flag("--limit-poles", limit, "use the limit {0, -omega, -inf} of (10)");
     app->add_option("--lpf-cutoff", lpf, "estimator low-pass cut-off, rad/s")->check(positive());
-    app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none"
-                                                          : "combined, feedback, step or none");
+    app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none,timing"
+                                                          : "combined, feedback, step, none or timing");
     app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(non_negative());
     app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: the steps cannot move)")
+        ->check(non_negative());
+    app->add_option("--min-swing-time", min_swing,
+                    "timing strategy: the shortest single support of a step (the swing's minimum time), s")
+        ->check(positive());
+    app->add_option("--max-step-time", max_step_time, "timing strategy: the longest single support of a step, s")
+        ->check(positive());
+    app->add_option("--timing-weight", timing_weight,
+                    "timing strategy: cost of a timing change against the step change, m^2/s^2 (0: always the soonest landing)")
         ->check(non_negative());
     app->add_option("--window", window, "free steps of the reactive window")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
@@ -82,6 +91,8 @@ struct Common {
     c.lock = lock;
     c.max_deviation = max_dev;  // 0: no step may move
     c.window = window;
+    if (!(min_swing <= max_step_time)) throw InputError("--min-swing-time: longer than --max-step-time");
+    c.timing = {min_swing, max_step_time, timing_weight};
     c.fall_distance = fall;
     c.settle = settle;
     c.sensors.force = {force_std, 0, force_delay};

@@ -10,6 +10,7 @@
 #include "gaitkit/io/time_grid.h"
 #include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/lipm_plant.h"
+#include "gaitkit/react/replan.h"
 #include "gaitkit/sim/reach.h"
 
 namespace gaitkit::sim {
@@ -19,14 +20,15 @@ const char* to_string(Strategy s) {
     case Strategy::Combined: return "combined";
     case Strategy::Feedback: return "feedback";
     case Strategy::Step: return "step";
+    case Strategy::Timing: return "timing";
     default: return "none";
   }
 }
 
 Strategy strategy_from_string(const std::string& s) {
-  for (Strategy k : {Strategy::Combined, Strategy::Feedback, Strategy::Step, Strategy::None})
+  for (Strategy k : {Strategy::Combined, Strategy::Feedback, Strategy::Step, Strategy::None, Strategy::Timing})
     if (s == to_string(k)) return k;
-  throw InputError("unknown strategy '" + s + "': expected combined, feedback, step or none");
+  throw InputError("unknown strategy '" + s + "': expected combined, feedback, step, none or timing");
 }
 
 void check_control_period(const plan::Plan& plan, double dt) {
@@ -59,7 +61,10 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
                                             w_nominal, cfg.dt);  // ERRATA E1
   if (cfg.limit_poles) poles_ = {0.0, -w_nominal, -INFINITY};
   use_feedback_ = cfg.strategy != Strategy::None;
-  use_stepping_ = cfg.strategy == Strategy::Combined || cfg.strategy == Strategy::Step;
+  use_stepping_ = cfg.strategy == Strategy::Combined || cfg.strategy == Strategy::Step || cfg.strategy == Strategy::Timing;
+  single_support0_.assign(walk.steps.size(), 0.0);
+  for (const auto& s : plan.segments())
+    if (s.spec.phase == plan::Phase::SS && s.spec.step >= 0) single_support0_[std::size_t(s.spec.step)] = s.spec.duration;
   reaction_.window = cfg.window;
   reaction_.mass = mass_;
   reaction_.placement.max_deviation = cfg.max_deviation;
@@ -244,6 +249,7 @@ void ClosedLoop::react(Plant& plant, double t) {
   }
   last_replan_ = t;
   std::optional<react::PushReaction> r = reactive_step_within_reach(walk_, plan_, t, shift, reaction_);
+  if (cfg_.strategy == Strategy::Timing) adapt_timing(t, shift, r);
   if (!r) return;
   walk_ = r->walk;
   plan_ = r->trajectory;
@@ -251,6 +257,48 @@ void ClosedLoop::react(Plant& plant, double t) {
   land_ = landing_times(plan_, walk_.steps.size());
   ++res_.replans;
   plant.follow(walk_, plan_);
+}
+
+void ClosedLoop::adapt_timing(double t, const std::array<Eigen::Vector2d, 2>& shift,
+                              std::optional<react::PushReaction>& r) {
+  const plan::Segment& seg = plan_.segments()[now_.ideal.segment];
+  if (seg.spec.phase != plan::Phase::SS || now_.ideal.segment + 1 >= plan_.segments().size()) return;
+  const int stance = seg.spec.step;
+  // the QP cost (19) of the step change at the current timing (Q = 1); no feasible step:
+  // a cost that makes the soonest landing the choice
+  double cost = 1e3;
+  if (r) {
+    cost = 0;
+    for (int s : r->window_steps) cost += r->deltas[std::size_t(s)].squaredNorm();
+  }
+  // the single support began at the first of the plan's segments on this stance (a re-plan
+  // splits the segment it happens in)
+  std::size_t first = now_.ideal.segment;
+  while (first > 0 && plan_.segments()[first - 1].spec.phase == plan::Phase::SS &&
+         plan_.segments()[first - 1].spec.step == stance)
+    --first;
+  const double elapsed = t - plan_.segments()[first].t_start, tau_c = seg.t_end() - t;
+  const react::TimingChoice choice = react::choose_remaining_time(
+      cost, now_.omega, elapsed, tau_c, single_support0_[std::size_t(stance)] - elapsed, cfg_.dt, cfg_.timing);
+  if (!choice.changed) return;
+  // the walk with the new timing, planned from the ideal state at t, then the reactive step on it
+  const plan::Footsteps walk = react::with_single_support(walk_, stance, choice.duration);
+  plan::ComState ideal;
+  for (int a = 0; a < 2; ++a) ideal[a] = Eigen::Vector2d(now_.ideal.axis[a].x, now_.ideal.axis[a].v);
+  plan::Plan plan;
+  try {
+    plan = react::splice(plan_, t, react::replan_from(walk, walk_, plan_, t, ideal));
+  } catch (const InputError&) {
+    return;
+  } catch (const NumericalError&) {
+    return;
+  }
+  react::PushReactionOptions opt = reaction_;
+  const std::vector<double> land = landing_times(plan, walk.steps.size());
+  opt.locked.clear();  // the lock holds the position: a step landing sooner than the lock may not move
+  for (std::size_t s = 0; s < walk.steps.size(); ++s)
+    if (land[s] - t < cfg_.lock) opt.locked.push_back(int(s));
+  if (std::optional<react::PushReaction> timed = reactive_step_within_reach(walk, plan, t, shift, opt)) r = std::move(timed);
 }
 
 // --- feedback (6)-(9), ERRATA E1: z = p_cmd - p_ideal + p_F, u = k . [x_dis, xdot_dis, z].

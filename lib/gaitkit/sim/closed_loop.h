@@ -19,7 +19,10 @@
 //   judge     fall or not, from the ground truth.
 // Strategies: combined (the paper), feedback (no stepping), step (alpha = 1 whenever the
 // selector is out of bounds: the whole disturbance goes to the step; the feedback still
-// handles what stays within the bounds), none (open loop: p_cmd = p_ideal).
+// handles what stays within the bounds), none (open loop: p_cmd = p_ideal), timing
+// (combined, and each reactive step also chooses the remaining single-support time of the
+// current step within SimConfig::timing, react/step_timing.h; with the bounds collapsed to
+// the walk's durations it is combined).
 // Fall: the COG deviates from the current plan by more than fall_distance, or after
 // the last landing the capture point x + xdot/w leaves the support polygon. Recovered:
 // no fall, and at the end (plan + settle time) the COG is at rest (|v| < 0.05 m/s)
@@ -39,6 +42,7 @@
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/push_reaction.h"
+#include "gaitkit/react/step_timing.h"
 #include "gaitkit/robot/robot.h"
 #include "gaitkit/sim/early_stop.h"
 #include "gaitkit/sim/plant.h"
@@ -49,7 +53,7 @@
 
 namespace gaitkit::sim {
 
-enum class Strategy { Combined, Feedback, Step, None };
+enum class Strategy { Combined, Feedback, Step, None, Timing };
 const char* to_string(Strategy s);
 /// InputError for an unknown name ("unknown strategy 'x': expected ...").
 Strategy strategy_from_string(const std::string& s);
@@ -76,6 +80,8 @@ struct SimConfig {
   /// leaves the selector alpha p_dis off the bound, closed by later re-plans); true, the
   /// shift alpha e (x(T1) += alpha (x_dis - p_dis)), which puts the selector exactly on it.
   bool shift_selector = false;
+  /// The timing strategy's bounds on the current step's single support and the weight of a change.
+  react::TimingLimits timing;
   SensorSetup sensors;
 };
 
@@ -153,6 +159,9 @@ class ClosedLoop {
   void estimate();
   void select();
   void react(Plant& plant, double t);
+  /// The timing strategy: the reactive step `r` (from the current timing) again with the
+  /// remaining single-support time chosen for its cost (react/step_timing.h), when it changes.
+  void adapt_timing(double t, const std::array<Eigen::Vector2d, 2>& shift, std::optional<react::PushReaction>& r);
   void feedback();
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
   /// t_reported: t as the log shows it (k dt at dt's precision, io::TimeGrid)
@@ -171,6 +180,7 @@ class ClosedLoop {
   bool use_feedback_, use_stepping_;
   react::PushReactionOptions reaction_;
   std::size_t n_ticks_ = 0;
+  std::vector<double> single_support0_;  ///< the walk's single-support duration per step (0: none)
   bool early_stop_applies_ = false;
   DeviationModel deviation_;
 

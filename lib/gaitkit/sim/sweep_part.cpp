@@ -38,6 +38,9 @@ io::Json config_json(const SimConfig& c) {
           {"window", c.window},
           {"replan_period_s", c.replan_period},
           {"shift_selector", c.shift_selector},
+          {"timing", {{"min_single_support_s", c.timing.min_single_support},
+                      {"max_single_support_s", c.timing.max_single_support},
+                      {"weight_m2ps2", c.timing.weight}}},
           {"sensors", sensors_json(c.sensors)}};
 }
 
@@ -209,7 +212,7 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
     try {
       c.strategy = strategy_from_string(std::string(f[9]));
     } catch (const InputError&) {
-      bad(9, "expected combined, feedback, step or none");
+      bad(9, "expected combined, feedback, step, none or timing");
     }
     if (f[10] != "0" && f[10] != "1") bad(10, "expected 0 or 1");
     c.recovered = f[10] == "1";
