@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gaitkit/react/placement.h"
+
 #include "gaitkit/control/disturbance.h"
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
@@ -281,23 +283,50 @@ void ClosedLoop::adapt_timing(double t, const std::array<Eigen::Vector2d, 2>& sh
   const react::TimingChoice choice = react::choose_remaining_time(
       cost, now_.omega, elapsed, tau_c, single_support0_[std::size_t(stance)] - elapsed, cfg_.dt, cfg_.timing);
   if (!choice.changed) return;
-  // the walk with the new timing, planned from the ideal state at t, then the reactive step on it
-  const plan::Footsteps walk = react::with_single_support(walk_, stance, choice.duration);
+  // The walk with the new timing. Its feet move first by what the new timing asks of the
+  // undisturbed walk (the window solutions from the ideal state under the new and the
+  // current timing differ: the walk's feet fit its own timing only; locked feet stay), then
+  // the reactive step on it from the disturbed state, as combined does.
   plan::ComState ideal;
   for (int a = 0; a < 2; ++a) ideal[a] = Eigen::Vector2d(now_.ideal.axis[a].x, now_.ideal.axis[a].v);
+  plan::Footsteps walk = react::with_single_support(walk_, stance, choice.duration);
+  const auto attempt = [](auto&& f) {
+    try {
+      f();
+      return true;
+    } catch (const InputError&) {
+      return false;
+    } catch (const NumericalError&) {
+      return false;
+    }
+  };
   plan::Plan plan;
-  try {
-    plan = react::splice(plan_, t, react::replan_from(walk, walk_, plan_, t, ideal));
-  } catch (const InputError&) {
-    return;
-  } catch (const NumericalError&) {
-    return;
-  }
-  react::PushReactionOptions opt = reaction_;
+  const auto plan_from_ideal = [&] { plan = react::splice(plan_, t, react::replan_from(walk, walk_, plan_, t, ideal)); };
+  if (!attempt(plan_from_ideal)) return;
   const std::vector<double> land = landing_times(plan, walk.steps.size());
+  react::PushReactionOptions opt = reaction_;
   opt.locked.clear();  // the lock holds the position: a step landing sooner than the lock may not move
   for (std::size_t s = 0; s < walk.steps.size(); ++s)
     if (land[s] - t < cfg_.lock) opt.locked.push_back(int(s));
+  react::PlacementOptions unbounded = reaction_.placement;
+  unbounded.max_deviation.reset();
+  unbounded.use_document_bounds = false;
+  std::vector<int> steps;
+  react::Placement before, after;
+  const bool solved = attempt([&] {
+    before = react::place_footsteps(react::cut_window(walk_, plan_, t, ideal, cfg_.window, &steps), unbounded);
+    after = react::place_footsteps(react::cut_window(walk, plan, t, ideal, cfg_.window, &steps), unbounded);
+  });
+  if (!solved) return;
+  Eigen::Vector2d last = Eigen::Vector2d::Zero();
+  for (int i : react::free_steps(after.result)) {
+    const int s = steps[std::size_t(i)];
+    if (std::find(opt.locked.begin(), opt.locked.end(), s) != opt.locked.end()) continue;
+    last = after.result.steps[std::size_t(i)].position.head<2>() - before.result.steps[std::size_t(i)].position.head<2>();
+    walk.steps[std::size_t(s)].position.head<2>() += last;
+  }
+  for (std::size_t s = std::size_t(steps.back()) + 1; s < walk.steps.size(); ++s) walk.steps[s].position.head<2>() += last;
+  if (!attempt(plan_from_ideal)) return;
   if (std::optional<react::PushReaction> timed = reactive_step_within_reach(walk, plan, t, shift, opt)) r = std::move(timed);
 }
 
