@@ -63,41 +63,109 @@ std::optional<int> CaptureEnvelope::capturable_steps(const Eigen::Vector2d& xi0)
   return std::nullopt;
 }
 
+namespace {
+
+// The timing of the phases up to and including phase P: the durations of the single
+// supports are the variables (the walk's, or cells of [lo, hi] with CaptureLimits::single_support).
+struct PhaseTiming {
+  std::vector<std::size_t> variable;  ///< phases whose duration varies
+  std::vector<Interval> range;        ///< their durations' range
+};
+
+PhaseTiming phase_timing(const CaptureSchedule& s, std::size_t P) {
+  PhaseTiming pt;
+  if (!s.single_support) return pt;
+  for (std::size_t i = 0; i < P; ++i) {
+    const SchedulePhase& ph = s.phases[i];
+    if (!ph.single) continue;
+    // the single support in progress ends after t0
+    const double lo = std::max((*s.single_support)[0], i == 0 ? s.t0 - ph.t_begin + 1e-9 : 0.0);
+    pt.variable.push_back(i);
+    pt.range.push_back({lo, std::max(lo, (*s.single_support)[1])});
+  }
+  return pt;
+}
+
+}  // namespace
+
 CaptureEnvelope capture_envelope(const CaptureSchedule& s, const PushLoad& load, const CaptureLimits& limits) {
   CaptureEnvelope env;
   const double w = s.omega, t0 = s.t0;
-  const auto discount = [&](double t) { return std::exp(-w * (t - t0)); };
   const int n_max = std::min(limits.max_steps, int(s.landings.size()));
+  constexpr double kCell = 0.02;  // s: the cells of the durations' ranges (timing bounds)
   std::vector<double> c;
+  std::vector<std::array<double, 4>> H;  // per phase: the support's bounds (x lo, x hi, y lo, y hi) at the corners
+  std::vector<double> E(s.phases.size()), grow;  // per phase: e^{-w (T_j - t0)}; its widening over a cell
   for (int k = 0; k <= n_max; ++k) {
     CaptureRegion r;
     r.steps = k;
     const int landing = k == 0 ? -1 : s.landings[std::size_t(k) - 1];
-    const double t_land = k == 0 ? t0 : s.feet[std::size_t(landing)].landing;
-    const std::vector<int> kept = k == 0 ? s.stance : std::vector<int>{landing - 1, landing};
-    r.t_capture = std::max(t_land, load.t_end);
+    std::size_t P = 0;  // the phase kept: the double support onto the k-th landing (k = 0: the one at t0)
+    if (k > 0)
+      while (s.phases[P].landing != landing) ++P;
     const int last = k == 0 ? *std::max_element(s.stance.begin(), s.stance.end()) : landing;
-    for (int a = 0; a < 2; ++a) {
-      for (int side = 0; side < 2; ++side) {
-        const bool upper = side == 1;
-        if (!corner(s, last, a, upper, c)) {
-          r.xi0[a] = {INFINITY, -INFINITY};
-          break;
-        }
-        // sum_j W_j bound_j over the walk's pieces up to the landing, the kept support
-        // from there to tau and at tau (envelope.h)
-        double sum = 0;
-        for (const SchedulePiece& p : s.pieces) {
-          if (!(p.t_begin < t_land)) break;
-          const double e = std::min(p.t_end, t_land);
-          sum += (discount(p.t_begin) - discount(e)) * support_bound(s, p.feet, c, a, upper);
-        }
-        // the kept support: W = (discount(t_land) - discount(tau)) from the landing to tau,
-        // + discount(tau) at tau
-        sum += discount(t_land) * support_bound(s, kept, c, a, upper);
-        r.xi0[a][side] = sum - load.shift(a);
+    const PhaseTiming pt = phase_timing(s, P);
+    r.t_capture = std::max(k == 0 ? t0 : s.feet[std::size_t(landing)].landing, load.t_end);
+    // the supports' bounds per axis at the near (lower) and far (upper) corner of the reach
+    H.assign(P + 1, {});
+    std::array<bool, 2> reachable{true, true};
+    for (int a = 0; a < 2; ++a)
+      for (int side = 0; side < 2 && reachable[a]; ++side) {
+        reachable[a] = corner(s, last, a, side == 1, c);
+        for (std::size_t i = 0; i <= P && reachable[a]; ++i)
+          H[i][2 * a + side] = support_bound(s, s.phases[i].feet, c, a, side == 1);
+      }
+    // over the cells of the durations (one point without timing freedom): the region's
+    // bounds at the cell's centre, widened by what the rest of the cell can add
+    std::vector<int> n_cells, idx(pt.variable.size(), 0);
+    std::vector<double> cell;
+    for (const Interval& rg : pt.range) {
+      n_cells.push_back(std::max(1, int(std::ceil((rg[1] - rg[0]) / kCell))));
+      cell.push_back((rg[1] - rg[0]) / n_cells.back());
+    }
+    // per phase start: how much earlier or later the cell lets it be, and the widening factor
+    grow.assign(P + 1, 0);
+    {
+      double slack = 0;
+      std::size_t v = 0;
+      for (std::size_t i = 0; i <= P; ++i) {
+        grow[i] = std::expm1(w * slack);
+        if (v < pt.variable.size() && pt.variable[v] == i) slack += 0.5 * cell[v++];
       }
     }
+    std::array<double, 4> bound{INFINITY, -INFINITY, INFINITY, -INFINITY};  // x lo, x hi, y lo, y hi
+    for (;;) {
+      double t = s.phases[0].t_begin;
+      std::size_t v = 0;
+      for (std::size_t i = 0; i <= P; ++i) {
+        E[i] = i == 0 ? 1.0 : std::exp(-w * (t - t0));  // e^{-w (T_i - t0)}
+        double d = s.phases[i].t_end - s.phases[i].t_begin;
+        if (v < pt.variable.size() && pt.variable[v] == i) {
+          d = pt.range[v][0] + (idx[v] + 0.5) * cell[v];
+          ++v;
+        }
+        t += d;
+      }
+      for (int q = 0; q < 4; ++q) {
+        if (!reachable[q / 2]) continue;
+        // sum_j W_j H_j, W_j = E_j - E_{j+1}, W_P = E_P
+        double sum = 0, widen = 0;
+        for (std::size_t i = 0; i <= P; ++i) {
+          const double W = E[i] - (i < P ? E[i + 1] : 0.0);
+          if (W > 0) sum += W * H[i][q];
+          // E_i moves by at most E_i (e^{w s_i} - 1) over the cell
+          if (i > 0 && grow[i] > 0 && std::isfinite(H[i][q]) && std::isfinite(H[i - 1][q]))
+            widen += std::abs(H[i][q] - H[i - 1][q]) * E[i] * grow[i];
+        }
+        bound[q] = q % 2 == 0 ? std::min(bound[q], sum - widen) : std::max(bound[q], sum + widen);
+      }
+      std::size_t j = 0;
+      while (j < idx.size() && ++idx[j] == n_cells[j]) idx[j++] = 0;
+      if (j == idx.size()) break;
+    }
+    for (int a = 0; a < 2; ++a)
+      r.xi0[a] = reachable[a] ? Interval{bound[2 * a] - load.shift(a), bound[2 * a + 1] - load.shift(a)}
+                              : Interval{INFINITY, -INFINITY};
     env.regions.push_back(r);
   }
   return env;

@@ -16,23 +16,34 @@
 // that comes to rest with k landings is captured this way: a capture point outside a fixed
 // support only runs away (capture_point.h), so it must be inside at tau_k.
 //
-// Closed form. Over pieces j of constant support [lo_j, hi_j] on [b_j, e_j) (b_0 = t0, the
-// last piece the kept support up to tau_k), any ZMP history acts like a constant ZMP in each
-// piece (capture_point.h), and
-//   xi(tau) e^{-w (tau - t0)} = xi0 + shift - sum_j (e^{-w (b_j - t0)} - e^{-w (e_j - t0)}) p_j,
-// so the capture condition lo_K <= xi(tau) <= hi_K with p_j in [lo_j, hi_j] reads
+// Closed form. Over the phases j = 0..P of constant support [lo_j, hi_j] from T_0 = t0 to
+// the k-th landing T_P (the support from there on is kept: phase P), any ZMP history acts
+// like a constant ZMP in each phase (capture_point.h), and
+//   xi(tau) e^{-w (tau - t0)} = xi0 + shift - sum_{j<P} (e^{-w (T_j - t0)} - e^{-w (T_{j+1} - t0)}) p_j
+//                               - (e^{-w (T_P - t0)} - e^{-w (tau - t0)}) p_P,
+// so the capture condition lo_P <= xi(tau) <= hi_P with p_j in [lo_j, hi_j] reads
 //   sum_j W_j lo_j  <=  xi0 + shift  <=  sum_j W_j hi_j,
-//   W_j = e^{-w (b_j - t0)} - e^{-w (e_j - t0)} for the pieces, W_K = e^{-w (tau - t0)} for the final support
-// (the W sum to 1: a time-discounted average of the supports). The push enters only through
-// its shift (the bang-bang ZMP at the far edge during the push is the p_j = hi_j of the
-// pieces it covers). The bounds are increasing in the foot positions (a double support's
-// box is [min of the feet's lo, max of their hi]), so over the reach the largest upper bound
-// is at the feet's farthest corner and the smallest lower bound at the nearest; one foot
-// placement meets both (the bounds are continuous on the segment between the corners, and
-// lower <= upper there), so the region of xi0 capturable with k steps is, per axis,
+//   W_j = e^{-w (T_j - t0)} - e^{-w (T_{j+1} - t0)} (j < P),  W_P = e^{-w (T_P - t0)}
+// (the W sum to 1: a time-discounted average of the supports; tau drops out). The push
+// enters only through its shift (the bang-bang ZMP at the far edge during the push is the
+// p_j = hi_j of the phases it covers). The bounds are increasing in the foot positions (a
+// double support's box is [min of the feet's lo, max of their hi]), so over the reach the
+// largest upper bound is at the feet's farthest corner and the smallest lower bound at the
+// nearest; one foot placement meets both (the bounds are continuous on the segment between
+// the corners, and lower <= upper there), so the region of xi0 capturable with k steps is,
+// per axis,
 //   [sum_j W_j lo_j(c_min) - shift, sum_j W_j hi_j(c_max) - shift].
 // With max_step the reach is a chain of difference constraints; c_min, c_max are its least
 // and greatest elements (a lattice), and the argument is the same.
+//
+// Step timing (CaptureLimits::single_support): the T_j then depend on the single supports'
+// durations d. The ranges of d are cut into cells of at most 20 ms; at each cell's centre the
+// bounds above are evaluated and widened by what the cell can add: written as
+// sum_j W_j h_j = h_0 + sum_{j>=1} e^{-w (T_j - t0)} (h_j - h_{j-1}), each e^{-w (T_j - t0)} moves
+// by at most e^{-w (T_j - t0)} (e^{w s_j} - 1) when T_j moves by s_j (half the cells of the
+// durations before it). The region is the box of the smallest widened lower and the largest
+// widened upper bound over the cells: a superset of the capturable capture points (the
+// axes share d, the box does not insist on it), so still an upper bound for every controller.
 #include <Eigen/Core>
 #include <optional>
 #include <vector>

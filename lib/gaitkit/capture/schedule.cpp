@@ -24,8 +24,9 @@ CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& 
   const plan::PlanState st = plan.at(t0);
   for (int a = 0; a < 2; ++a) s.xi0(a) = st.axis[a].x + st.axis[a].v / s.omega;
   const std::size_t n = walk.steps.size();
+  s.single_support = limits.single_support;
   for (std::size_t i = first; i < segs.size(); ++i) {
-    const double b = i == first ? t0 : segs[i].t_start;
+    const double b = segs[i].t_start;
     const double e = i + 1 < segs.size() ? segs[i + 1].t_start : plan.t_end();
     std::vector<int> feet = sim::feet_in_contact(segs[i], i, n);
     // a landing: a double support onto a foot that was in the air (not the weight shift
@@ -34,9 +35,13 @@ CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& 
       const std::vector<int> prev = sim::feet_in_contact(segs[i - 1], i - 1, n);
       return std::find(prev.begin(), prev.end(), step) != prev.end();
     };
+    SchedulePhase ph{b, e, feet, segs[i].spec.phase == plan::Phase::SS, -1};
     if (i == first) s.stance = feet;
-    else if (segs[i].spec.phase == plan::Phase::DS && !on_before(segs[i].spec.step)) s.landings.push_back(segs[i].spec.step);
-    if (e > b) s.pieces.push_back({b, e, std::move(feet)});
+    else if (segs[i].spec.phase == plan::Phase::DS && !on_before(segs[i].spec.step)) {
+      s.landings.push_back(segs[i].spec.step);
+      ph.landing = segs[i].spec.step;
+    }
+    s.phases.push_back(std::move(ph));
   }
   const std::vector<double> land = sim::landing_times(plan, n);
   s.feet.resize(n);
@@ -54,9 +59,15 @@ CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& 
   }
   // a step may move when it lands after t0 and no sooner than the lock (the closed loop:
   // locked when landing - t < lock; 1 ns of slack keeps the envelope on the permissive side)
+  double stretch = 0;  // how much later each landing can be, every single support before it at its longest
+  std::size_t next_phase = 0;
   for (int k : s.landings) {
     ScheduleFoot& f = s.feet[std::size_t(k)];
-    f.moves = f.landing - t0 >= limits.lock - 1e-9;
+    for (; next_phase < s.phases.size() && s.phases[next_phase].t_begin < f.landing; ++next_phase) {
+      const SchedulePhase& ph = s.phases[next_phase];
+      if (ph.single && limits.single_support) stretch += std::max(0.0, (*limits.single_support)[1] - (ph.t_end - ph.t_begin));
+    }
+    f.moves = f.landing + stretch - t0 >= limits.lock - 1e-9;
     if (!f.moves) continue;
     const double d = limits.max_deviation ? *limits.max_deviation : INFINITY;
     for (int a = 0; a < 2; ++a) f.range[a] = {f.nominal(a) - d, f.nominal(a) + d};

@@ -10,7 +10,10 @@
 //     (the swing foot lock: it lands where the walk has it); optionally also within
 //     `max_step` per axis of the step before it (a box about the stance foot over the
 //     robot's reach disc; the closed loop does not impose it);
-//   - the timing is the walk's (no strategy of the closed loop changes it).
+//   - the timing is the walk's, or, with `single_support` (the timing strategy's bounds), the
+//     single support of every step (the current one included) lasts anywhere in [lo, hi]
+//     (and ends after t0); a step then counts as moving when it could land `lock` after t0
+//     with every single support before it at its longest.
 // Soles: the sole rectangle of each foot (yawed with its step) is replaced by its
 // axis-aligned bounding box, and a double support by the bounding box of its two soles:
 // supersets of the true polygons, so the envelope stays an upper bound, and the axes
@@ -35,6 +38,8 @@ struct CaptureLimits {
   std::optional<double> max_step;
   double lock = 0.2;  ///< s: a step landing sooner than this after t0 cannot move
   int max_steps = 3;  ///< N_max: the largest number of steps the envelope considers
+  /// Step timing: each single support lasts anywhere in [lo, hi] s; empty: the walk's durations.
+  std::optional<Interval> single_support;
 };
 
 struct ScheduleFoot {
@@ -45,10 +50,13 @@ struct ScheduleFoot {
   bool moves = false;               ///< lands after t0, not locked, and may move
 };
 
-/// A contact phase of the walk, clipped to [t0, ...): the feet (walk step indices) on the ground.
-struct SchedulePiece {
-  double t_begin = 0, t_end = 0;
+/// A contact phase of the walk (a segment of its plan, not clipped to t0): the feet (walk
+/// step indices) on the ground; a single support's duration may vary (CaptureLimits::single_support).
+struct SchedulePhase {
+  double t_begin = 0, t_end = 0;  ///< the walk's
   std::vector<int> feet;
+  bool single = false;
+  int landing = -1;  ///< a double support onto a step landing after t0: that step
 };
 
 struct CaptureSchedule {
@@ -56,8 +64,9 @@ struct CaptureSchedule {
   double omega = 0;
   Eigen::Vector2d xi0 = Eigen::Vector2d::Zero();  ///< the walk's (undisturbed) capture point at t0
   std::vector<int> stance;                        ///< the feet on the ground at t0
-  std::vector<SchedulePiece> pieces;              ///< contiguous from t0 to the end of the walk
+  std::vector<SchedulePhase> phases;              ///< from the one holding t0 to the end of the walk
   std::vector<int> landings;                      ///< steps landing after t0, in order
+  std::optional<Interval> single_support;         ///< CaptureLimits::single_support
   std::vector<ScheduleFoot> feet;                 ///< by walk step
   std::optional<double> max_step;                 ///< CaptureLimits::max_step
 };

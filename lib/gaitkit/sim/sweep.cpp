@@ -236,7 +236,12 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
           c.peak_zmp_deviation = res.peak_zmp_deviation;
           c.modified_steps = int(res.modified_steps.size());
           c.replans = res.replans;
-          if (axes.capturability) c.capturable_steps = capture::push_capturability(walk, plan, robot, s.push, s.cfg.dt, limits);
+          if (axes.capturability) {
+            capture::CaptureLimits cell_limits = limits;  // the timing strategy may also change the step times
+            if (c.strategy == Strategy::Timing)
+              cell_limits.single_support = {s.cfg.timing.min_single_support, s.cfg.timing.max_single_support};
+            c.capturable_steps = capture::push_capturability(walk, plan, robot, s.push, s.cfg.dt, cell_limits);
+          }
           cells[slot] = c;
           const std::size_t d = ++done;
           if (options.progress) {

@@ -34,7 +34,8 @@ struct SweepAxes {
   int reference_step = 3;                  ///< onsets are relative to the SS on this step
   Profile profile = Profile::Rectangle;
   /// N_max: every cell also reports capturable_steps, the smallest N <= N_max with which its
-  /// push is N-step capturable under the controller's limits (capture/envelope.h); empty: no
+  /// push is N-step capturable under the controller's limits (capture/envelope.h; for the
+  /// timing strategy with its bounds on the single supports' durations); empty: no
   /// such column. (Not an axis, but it changes the map, so it is part of the sweep's identity.)
   std::optional<int> capturability;
 };
