@@ -7,6 +7,7 @@
 #include "gaitkit/plan/preview.h"
 #include "gaitkit/react/placement.h"
 #include "gaitkit/robot/robot_json.h"
+#include "gaitkit/react/step_timing.h"
 #include "gaitkit/sim/closed_loop.h"
 
 using namespace gaitkit;
@@ -51,6 +52,34 @@ static void BM_Replan3Steps(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Replan3Steps);
+
+// The timing decision of a re-plan of 3 free steps (react/step_timing.h): the window QP at
+// the current timing (its step change's cost), the bounded 1-D search over the remaining
+// single-support time, and the window QP at the chosen timing, x and y, reused workspace.
+static void BM_ReplanTiming3Steps(benchmark::State& state) {
+  plan::Footsteps f = footsteps(walk_json(4, "single"));
+  const plan::Footsteps nominal = f;
+  react::PlacementOptions opt;
+  react::Replanner replanner;
+  react::Placement p;
+  const react::TimingLimits limits;
+  const double w = std::sqrt(9.81 / 0.81);
+  int k = 0;
+  for (auto _ : state) {
+    const double tau_c = 0.6 - 1e-3 * (k++ % 400), elapsed = 0.7 - tau_c;
+    f.timing.first = tau_c;
+    replanner.place(f, opt, p);
+    double cost = 0;
+    for (std::size_t i = 0; i < p.result.steps.size(); ++i)
+      cost += (p.result.steps[i].position - nominal.steps[i].position).head<2>().squaredNorm();
+    const react::TimingChoice c = react::choose_remaining_time(cost, w, elapsed, tau_c, tau_c, 1e-3, limits);
+    f.timing.first = c.remaining;
+    replanner.place(f, opt, p);
+    benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
+    benchmark::DoNotOptimize(p.axis[1]->solution.x.data());
+  }
+}
+BENCHMARK(BM_ReplanTiming3Steps);
 
 // The same through the one-shot place_footsteps (fresh workspace and result, as gait-react
 // calls it).

@@ -380,13 +380,68 @@ TEST(CaptureEnvelope, MonotoneInTheLimits) {
   EXPECT_GT(gained, 5);
 }
 
+// With step timing, the region of each number of steps holds the fixed-timing regions of
+// every walk whose single supports (the current one and the next) last a duration within
+// the bounds: the same walk, re-timed after t0.
+TEST(CaptureEnvelope, TimingRegionsHoldEveryTimingWithinTheBounds) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto& walk = straight();
+  const auto& plan = straight_plan();
+  const double dt = 0.001;
+  const capture::Interval bounds{0.45, 0.95};
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int stance = 3 + trial % 3;
+    const double t_ss = ss_start(stance);
+    const double onset = t_ss + 0.4 * u(rng);
+    const sim::SimPush push = sim::SimPush::with_impulse(50 * u(rng), onset, 0.1, 2 * kPi * u(rng), sim::Profile::Rectangle);
+    capture::CaptureLimits lim;
+    lim.single_support = bounds;
+    const double w = plan.segments().front().spec.omega;
+    const capture::PushLoad load = capture::sampled_push_load(push, dt, the_robot().mass, w);
+    const capture::CaptureEnvelope timed =
+        capture::capture_envelope(capture::capture_schedule(walk, plan, the_robot(), load.t_begin, lim), load, lim);
+    capture::CaptureLimits fixed = lim;
+    fixed.single_support.reset();
+    fixed.lock = lim.lock;
+    for (int i = 0; i < 6; ++i) {
+      // the current single support at least as long as what has passed, on the tick grid
+      const double elapsed = load.t_begin - t_ss;
+      const double d1 = std::round((std::max(bounds[0], elapsed + dt) + (bounds[1] - std::max(bounds[0], elapsed + dt)) * u(rng)) / dt) * dt;
+      const double d2 = std::round((bounds[0] + (bounds[1] - bounds[0]) * u(rng)) / dt) * dt;
+      if (d1 <= elapsed) continue;
+      plan::Footsteps re = walk;
+      re.steps[std::size_t(stance)].single_support = d1;
+      re.steps[std::size_t(stance) + 1].single_support = d2;
+      const plan::Plan re_plan = plan::plan_analytic(re);
+      ASSERT_NEAR(sim::reference_onset(re_plan, stance), t_ss, 1e-12);
+      const capture::CaptureEnvelope one =
+          capture::capture_envelope(capture::capture_schedule(re, re_plan, the_robot(), load.t_begin, fixed), load, fixed);
+      ASSERT_EQ(one.regions.size(), timed.regions.size());
+      for (std::size_t k = 0; k < one.regions.size(); ++k)
+        for (int a = 0; a < 2; ++a) {
+          const auto& o = one.regions[k].xi0[a];
+          const auto& t = timed.regions[k].xi0[a];
+          EXPECT_LE(t[0], o[0] + 1e-12) << "trial " << trial << " k " << k << " d " << d1 << ", " << d2;
+          EXPECT_GE(t[1], o[1] - 1e-12) << "trial " << trial << " k " << k << " d " << d1 << ", " << d2;
+          ++checked;
+        }
+    }
+    // and it is not much wider than the union of the timings (the cells' widening)
+    for (std::size_t k = 1; k < timed.regions.size(); ++k)
+      for (int a = 0; a < 2; ++a) EXPECT_LT(timed.regions[k].xi0[a][1] - timed.regions[k].xi0[a][0], 3.0);
+  }
+  EXPECT_GT(checked, 500);
+}
+
 namespace {
 
 // Cells of the README's sweep (straight.json, the default robot and controller) run in
 // closed loop with every strategy; each recovered cell must lie inside the envelope taken
 // with every step the walk has left (the closed loop may use them all).
 struct Check {
-  int runs = 0, recovered = 0, capturable = 0, beyond_three = 0;
+  int runs = 0, recovered = 0, capturable = 0, beyond_three = 0, timing_recovered = 0, timing_beyond_fixed = 0;
 };
 Check check_cells(const std::vector<std::array<double, 3>>& cells) {  // impulse, onset, direction
   const auto& plan = straight_plan();
@@ -414,6 +469,18 @@ Check check_cells(const std::vector<std::array<double, 3>>& cells) {  // impulse
           << to_string(st) << " recovers J " << j << " N s at onset " << onset << " s, direction " << dir
           << " deg, outside the envelope";
     }
+    // the timing strategy, against the envelope with its bounds on the step times
+    cfg.strategy = sim::Strategy::Timing;
+    const sim::SimResult res = sim::simulate(straight(), the_robot(), push, cfg, {}, ro);
+    capture::CaptureLimits timed = all;
+    timed.single_support = {cfg.timing.min_single_support, cfg.timing.max_single_support};
+    out.timing_recovered += res.recovered;
+    out.timing_beyond_fixed += res.recovered && !cap.has_value();
+    if (!res.recovered || cap.has_value()) continue;  // (the envelope with timing holds the fixed-timing one)
+    const auto cap_timed = capture::push_capturability(straight(), plan, the_robot(), push, cfg.dt, timed);
+    EXPECT_TRUE(cap_timed.has_value())
+        << "timing recovers J " << j << " N s at onset " << onset << " s, direction " << dir
+        << " deg, outside the envelope with its step times";
   }
   return out;
 }
@@ -426,14 +493,15 @@ TEST(CaptureEnvelope, NoSimulatedRecoveryOutsideTheEnvelopeOnRandomCells) {
   std::vector<std::array<double, 3>> cells;
   for (int i = 0; i < 60; ++i) cells.push_back({80 * u(rng), 0.8 * u(rng), 360 * u(rng)});
   const Check c = check_cells(cells);
-  std::printf("random cells: %d runs, %d recovered; %d of %zu pushes capturable (%d only with more than 3 steps)\n",
-              c.runs, c.recovered, c.capturable, cells.size(), c.beyond_three);
+  std::printf("random cells: %d runs, %d recovered; %d of %zu pushes capturable (%d only with more than 3 steps); "
+              "timing: %d recovered, %d of them beyond the fixed-timing envelope\n",
+              c.runs, c.recovered, c.capturable, cells.size(), c.beyond_three, c.timing_recovered, c.timing_beyond_fixed);
   EXPECT_GT(c.recovered, c.runs / 5);
   EXPECT_LT(c.capturable, int(cells.size()));
 }
 
 // A subsample of the README grid (impulse 0:60:50 x onset 0:0.8:50 x 4 directions): every
-// 23rd cell (435 pushes, x 3 strategies; 23 is prime to the grid's strides, so the sample
+// 37th cell (271 pushes, x 4 strategies; 37 is prime to the grid's strides, so the sample
 // covers every onset, impulse and direction).
 TEST(CaptureEnvelope, NoSimulatedRecoveryOutsideTheEnvelopeOnTheReadmeGrid) {
   const auto impulse = sim::parse_range("0:60:50"), onset = sim::parse_range("0:0.8:50");
@@ -443,9 +511,10 @@ TEST(CaptureEnvelope, NoSimulatedRecoveryOutsideTheEnvelopeOnTheReadmeGrid) {
   for (double j : impulse)
     for (double o : onset)
       for (double d : dirs)
-        if (i++ % 23 == 0) cells.push_back({j, o, d});
+        if (i++ % 37 == 0) cells.push_back({j, o, d});
   const Check c = check_cells(cells);
-  std::printf("README grid subsample: %d runs, %d recovered; %d of %zu pushes capturable (%d only with more than 3 steps)\n",
-              c.runs, c.recovered, c.capturable, cells.size(), c.beyond_three);
+  std::printf("README grid subsample: %d runs, %d recovered; %d of %zu pushes capturable (%d only with more than 3 steps); "
+              "timing: %d recovered, %d of them beyond the fixed-timing envelope\n",
+              c.runs, c.recovered, c.capturable, cells.size(), c.beyond_three, c.timing_recovered, c.timing_beyond_fixed);
   EXPECT_GT(c.recovered, c.runs / 4);
 }

@@ -129,6 +129,35 @@ TEST(SweepShards, CapturabilityColumnShardsMergesAndEarlyStops) {
   EXPECT_NE(r.err.find("--capture-steps: only with --capturability"), std::string::npos) << r.err;
 }
 
+// The timing strategy with its bounds collapsed to the walk's single support (0.7 s) is the
+// combined strategy: the same map but for the strategy's name (the grid's timing and
+// combined cells alternate). With the default bounds it is another map.
+TEST(SweepShards, TimingWithCollapsedBoundsIsCombined) {
+  test::TempDir tmp;
+  const std::string grid = " --impulse 10:50:5 --onset 0:0.75:4 --direction 0,90 --strategy combined,timing -q ";
+  auto r = test::run(sim_tool() + " sweep " + inputs() + grid + "--min-swing-time 0.7 --max-step-time 0.7 -o " +
+                     q(tmp / "collapsed.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rows = lines(test::read_file(tmp / "collapsed.csv"));
+  ASSERT_EQ(rows.size(), 81u);
+  const auto without_strategy = [](std::string row, const std::string& name) {
+    const auto at = row.find("," + name + ",");
+    return at == std::string::npos ? std::string("no strategy ") + name : row.erase(at, name.size() + 1);
+  };
+  for (std::size_t k = 1; k + 1 < rows.size(); k += 2)
+    EXPECT_EQ(without_strategy(rows[k], "combined"), without_strategy(rows[k + 1], "timing")) << "rows " << k;
+  r = test::run(sim_tool() + " sweep " + inputs() + grid + "-o " + q(tmp / "free.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto free = lines(test::read_file(tmp / "free.csv"));
+  int differ = 0;
+  for (std::size_t k = 1; k + 1 < free.size(); k += 2)
+    differ += without_strategy(free[k], "combined") != without_strategy(free[k + 1], "timing");
+  EXPECT_GT(differ, 5);
+  r = test::run(sim_tool() + " sweep " + inputs() + grid + "--min-swing-time 0.8 --max-step-time 0.7 -o " + q(tmp / "x.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--min-swing-time"), std::string::npos) << r.err;
+}
+
 TEST(SweepShards, NoFallIsAnEmptyFallTime) {
   test::TempDir tmp;
   ASSERT_EQ(test::run(sweep("-o " + q(tmp / "map.csv"))).exit_code, 0);

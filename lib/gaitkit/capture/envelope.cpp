@@ -92,7 +92,8 @@ CaptureEnvelope capture_envelope(const CaptureSchedule& s, const PushLoad& load,
   CaptureEnvelope env;
   const double w = s.omega, t0 = s.t0;
   const int n_max = std::min(limits.max_steps, int(s.landings.size()));
-  constexpr double kCell = 0.02;  // s: the cells of the durations' ranges (timing bounds)
+  constexpr double kCell = 0.02;       // s: the cells of the durations' ranges (timing bounds)
+  constexpr double kMaxCells = 8000;   // the most cells over all durations of one number of steps
   std::vector<double> c;
   std::vector<std::array<double, 4>> H;  // per phase: the support's bounds (x lo, x hi, y lo, y hi) at the corners
   std::vector<double> E(s.phases.size()), grow;  // per phase: e^{-w (T_j - t0)}; its widening over a cell
@@ -119,8 +120,11 @@ CaptureEnvelope capture_envelope(const CaptureSchedule& s, const PushLoad& load,
     // bounds at the cell's centre, widened by what the rest of the cell can add
     std::vector<int> n_cells, idx(pt.variable.size(), 0);
     std::vector<double> cell;
+    // cells of at most kCell, fewer when the durations are many (at most kMaxCells points in all)
+    const int per_variable =
+        pt.variable.empty() ? 1 : std::max(1, int(std::floor(std::pow(kMaxCells, 1.0 / double(pt.variable.size())))));
     for (const Interval& rg : pt.range) {
-      n_cells.push_back(std::max(1, int(std::ceil((rg[1] - rg[0]) / kCell))));
+      n_cells.push_back(std::clamp(int(std::ceil((rg[1] - rg[0]) / kCell)), 1, per_variable));
       cell.push_back((rg[1] - rg[0]) / n_cells.back());
     }
     // per phase start: how much earlier or later the cell lets it be, and the widening factor

@@ -37,7 +37,8 @@
 // and greatest elements (a lattice), and the argument is the same.
 //
 // Step timing (CaptureLimits::single_support): the T_j then depend on the single supports'
-// durations d. The ranges of d are cut into cells of at most 20 ms; at each cell's centre the
+// durations d. The ranges of d are cut into cells of at most 20 ms (coarser when there are so
+// many durations that the cells would exceed 8,000: 30 ms for 3 steps); at each cell's centre the
 // bounds above are evaluated and widened by what the cell can add: written as
 // sum_j W_j h_j = h_0 + sum_{j>=1} e^{-w (T_j - t0)} (h_j - h_{j-1}), each e^{-w (T_j - t0)} moves
 // by at most e^{-w (T_j - t0)} (e^{w s_j} - 1) when T_j moves by s_j (half the cells of the
