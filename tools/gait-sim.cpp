@@ -38,6 +38,7 @@ struct Common {
   std::string poles, strategy = "combined";
   bool limit = false;
   double max_dev = 0.25;
+  double min_swing = 0.4, max_step_time = 1.0, timing_weight = 1.0;
   int window = 3;
   std::uint64_t seed = 1;
   sim::PlantChoice plant;
@@ -50,10 +51,18 @@ struct Common {
     app->add_option("--poles", poles, "feedback poles a,b,c (default -0.5,-omega,-20)");
     app->add_flag("--limit-poles", limit, "use the limit {0, -omega, -inf} of (10)");
     app->add_option("--lpf-cutoff", lpf, "estimator low-pass cut-off, rad/s")->check(positive());
-    app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none"
-                                                          : "combined, feedback, step or none");
+    app->add_option("--strategy", strategy, strategy_list ? "strategies, comma separated: combined,feedback,step,none,timing"
+                                                          : "combined, feedback, step, none or timing");
     app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(non_negative());
     app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: the steps cannot move)")
+        ->check(non_negative());
+    app->add_option("--min-swing-time", min_swing,
+                    "timing strategy: the shortest single support of a step (the swing's minimum time), s")
+        ->check(positive());
+    app->add_option("--max-step-time", max_step_time, "timing strategy: the longest single support of a step, s")
+        ->check(positive());
+    app->add_option("--timing-weight", timing_weight,
+                    "timing strategy: cost of a timing change against the step change, m^2/s^2 (0: always the soonest landing)")
         ->check(non_negative());
     app->add_option("--window", window, "free steps of the reactive window")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
@@ -80,6 +89,8 @@ struct Common {
     c.lock = lock;
     c.max_deviation = max_dev;  // 0: no step may move
     c.window = window;
+    if (!(min_swing <= max_step_time)) throw InputError("--min-swing-time: longer than --max-step-time");
+    c.timing = {min_swing, max_step_time, timing_weight};
     c.fall_distance = fall;
     c.settle = settle;
     c.sensors.force = {force_std, 0, force_delay};
@@ -174,8 +185,10 @@ struct SweepCommand {
   std::string profile = "rectangle", shard_text;
   int ref_step = 3;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  bool quiet = false, full_length = false, resume = false;
+  bool quiet = false, full_length = false, resume = false, capturability = false;
   double progress_interval = 10;
+  int capture_steps = 3;
+  CLI::Option* capture_steps_option = nullptr;
 
   void add(CLI::App* sweep) {
     c.add(sweep, true);
@@ -193,6 +206,13 @@ struct SweepCommand {
     sweep->add_flag("--resume", resume,
                     "continue from OUTPUT.resume, the state an interrupted run (SIGINT, SIGTERM) saved: run only the "
                     "missing cells");
+    sweep->add_flag("--capturability", capturability,
+                    "also write capturable_steps per cell: the smallest N <= --capture-steps with which the push is "
+                    "N-step capturable for the LIPM under the controller's limits (--max-deviation, --lock, the soles, "
+                    "the walk's timing), whatever the controller; empty when it is not");
+    capture_steps_option = sweep->add_option("--capture-steps", capture_steps, "N_max of --capturability")
+        ->check(io::cli::integer_at_least(0))
+        ->capture_default_str();
     sweep->add_flag("--full-length", full_length, "run every cell to its end or fall (no early stop; the same map)");
     sweep->add_flag("-q,--quiet", quiet, "no progress on stderr");
     sweep->add_option("--progress-interval", progress_interval,
@@ -231,6 +251,9 @@ struct SweepCommand {
     io::for_flag("--dt", [&] { sim::check_control_period(plan, c.dt); });
     io::for_flag("--onset", [&] { sim::check_sweep_onsets(plan, axes); });
     axes.profile = profile == "rectangle" ? sim::Profile::Rectangle : sim::Profile::HalfSine;
+    if (capture_steps_option->count() > 0 && !capturability)
+      throw InputError("--capture-steps: only with --capturability");
+    if (capturability) axes.capturability = capture_steps;
     return axes;
   }
 
@@ -271,7 +294,7 @@ struct SweepCommand {
     if (!quiet) progress.finish();
     cells.insert(cells.end(), fresh.begin(), fresh.end());
     std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
-    sim::SweepPart part{fingerprint, total, shard, true, std::move(cells), map_out};
+    sim::SweepPart part{fingerprint, total, shard, true, sim::SweepColumns::of(axes), std::move(cells), map_out};
     if (const int sig = io::InterruptScope::signal()) {
       part.complete = false;
       const std::size_t n = part.rows.size(), of = sim::shard_cells(total, shard).size();
@@ -290,7 +313,7 @@ struct SweepCommand {
     if (sharded)
       sim::write_sweep_part(part, out);
     else
-      sim::write_sweep_csv(part.rows, out);
+      sim::write_sweep_csv(part.rows, out, part.columns);
     out.commit();
     if (map_out != "-") std::filesystem::remove(state_path);
     return 0;
@@ -313,7 +336,7 @@ struct MergeCommand {
     for (const auto& p : parts) loaded.push_back(sim::load_sweep_part(p));
     const std::vector<sim::SweepCell> cells = sim::merge_sweep_parts(loaded);
     io::OutputFile out(map_out);
-    sim::write_sweep_csv(cells, out);
+    sim::write_sweep_csv(cells, out, loaded.front().columns);
     out.commit();
     return 0;
   }
@@ -353,7 +376,10 @@ int main(int argc, char** argv) {
         "Example:\n"
         "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
         "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback -q -o map.csv\n"
-        "  scripts/plot-map map.csv map.png");
+        "  scripts/plot-map map.csv map.png\n"
+        "  gait-sim sweep data/plans/straight.json --robot data/robots/robot.json --impulse 0:60:5 \\\n"
+        "      --onset 0:0.8:5 --direction 0,90 --strategy combined,feedback --capturability -q -o map.csv\n"
+        "  scripts/plot-map map.csv map.png    # with the capturability envelope's boundary");
     sweep.add(sweep_app);
     CLI::App* merge_app = app.add_subcommand("merge", "the map of a sharded sweep from its parts");
     merge_app->footer(
