@@ -214,7 +214,7 @@ TEST(LogCli, BadInputIsOneLineAndExit2WithoutOutput) {
        "gait-log: log.csv: column '?' (signal rf_fy, right ankle force y) is not mapped; needed by gait-log pushes (raw "
        "F_ext (24) from the sensors)"},
       {"pushes log.csv --map time=t_s:hours -o out.json",
-       "gait-log: --map: --map: time: unknown unit 'hours' (expected one of s, ms, us)"},
+       "gait-log: --map: time: unknown unit 'hours' (expected one of s, ms, us)"},
       {"pushes nan/log.csv -o out.json",
        "gait-log: nan/log.csv: line 11 (data row 10), column 'rf_fx_n' (signal rf_fx): not a finite number: 'nan'"},
       {"pushes log.csv --k-low 6 -o out.json", "gait-log: --k-low: expected at most --k-sigma (5), got 6"},

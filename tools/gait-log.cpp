@@ -44,7 +44,7 @@ struct Inputs {
     fit::ReadOptions ro;
     ro.sidecar = !no_sidecar;
     std::unique_ptr<fit::LogMap> m;
-    if (!map.empty()) m = std::make_unique<fit::LogMap>(io::for_flag("--map", [&] { return fit::load_map(map); })), ro.map = m.get();
+    if (!map.empty()) m = std::make_unique<fit::LogMap>(fit::load_map(map)), ro.map = m.get();
     if (!robot.empty()) ro.robot = robot::load_robot(robot), ro.robot_source = robot;
     if (!walk.empty()) ro.walk = plan::load_footsteps(walk), ro.walk_source = walk;
     std::vector<fit::Log> out;
@@ -89,8 +89,6 @@ struct PushesCommand {
   }
 
   int operator()() {
-    if (in.logs.size() > 1 && !in.walk.empty())
-      std::fprintf(stderr, "gait-log: warning: --walk is used for every log\n");
     io::check_outputs({{"-o", out}}, in.named());
     if (!(det.k_low <= det.k_sigma))
       throw InputError("--k-low: expected at most --k-sigma (" + io::format_number(det.k_sigma) + "), got " +
