@@ -34,6 +34,8 @@ class ReplayPlant : public sim::Plant {
   void advance(const sim::ZmpCommand& cmd, const Eigen::Vector3d& push) override;
   const sim::GroundTruth& truth() const override { return truth_; }
   const char* name() const override { return "replay"; }
+  /// A copy at the same row of the same log (the log is shared, not copied).
+  std::unique_ptr<sim::Plant> clone() const override { return std::make_unique<ReplayPlant>(*this); }
 
   const std::vector<ReplanRecord>& replans() const { return replans_; }
   std::size_t row() const { return row_; }
