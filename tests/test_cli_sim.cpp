@@ -75,14 +75,14 @@ TEST(GaitSimCli, FlagErrorsNameTheFlag) {
     std::string command, message;
   };
   const std::vector<Case> cases = {
-      {run + " --strategy bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step or none\n"},
+      {run + " --strategy bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step, none or timing\n"},
       {run + " --poles -1,-2", "--poles: expected three poles a,b,c, got '-1,-2'\n"},
       {run + " --poles -1,2,-3", "--poles: poles must be negative, got '-1,2,-3'\n"},
       {run + " --dt 0.0007", "--dt: the control period 7e-04 s does not divide the REST phase of 1 s\n"},
       {sweep + " --impulse 0:10", "--impulse: expected a:b:n, got '0:10'\n"},
       {sweep + " --onset 0:1:2.5", "--onset: n must be a positive integer in '0:1:2.5'\n"},
       {sweep + " --direction 0,east", "--direction: 'east' is not a number\n"},
-      {sweep + " --strategy combined,bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step or none\n"},
+      {sweep + " --strategy combined,bold", "--strategy: unknown strategy 'bold': expected combined, feedback, step, none or timing\n"},
       {sweep + " --reference-step 42", "--reference-step: the walk has no single support on step 42\n"},
       {sweep + " --sweep-lpf 10,,20", "--sweep-lpf: '' is not a number\n"},
   };
