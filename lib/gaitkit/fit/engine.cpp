@@ -246,6 +246,20 @@ void check_adequacy(FitResult& res, const CovarianceOut& cov, const Phys& ph, st
   }
   if (cov.blocks.empty()) return;
   const long P = long(n);
+  {  // how many blocks carry the information: leverage of block b, w_b = tr(H^-1 H_b)
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
+    for (const auto& b : cov.blocks) H += b.jtj;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(H);
+    if (lu.isInvertible()) {
+      const Eigen::MatrixXd Hi = lu.inverse();
+      double sw = 0, sw2 = 0;
+      for (const auto& b : cov.blocks) {
+        const double w = (Hi * b.jtj).trace();
+        sw += w, sw2 += w * w;
+      }
+      res.effective_blocks = sw2 > 0 ? sw * sw / sw2 : 0;
+    }
+  }
   struct Part {
     Eigen::MatrixXd H, S;
     Eigen::VectorXd g;

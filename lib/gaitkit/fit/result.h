@@ -74,6 +74,9 @@ struct FitResult {
   /// Per parameter: the split-window test's distance between the estimates of the push
   /// response and of the rest, in combined standard deviations (empty: not tested).
   std::vector<double> window_split_z;
+  /// The number of bootstrap blocks the information comes from, (sum w_b)^2 / sum w_b^2
+  /// with w_b = tr(H^-1 H_b) (0: not computed).
+  double effective_blocks = 0;
   /// Several logs: the between-log chi2 of the linearised per-log estimates, its degrees
   /// of freedom (0: not tested) and the scale factor applied to the stds (>= 1).
   double consistency_chi2 = 0, consistency_scale = 1;
