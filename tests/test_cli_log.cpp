@@ -226,7 +226,7 @@ TEST(LogCli, BadInputIsOneLineAndExit2WithoutOutput) {
       {"replay poles/log.csv -o out.csv",
        "gait-log: poles/log.csv.meta.json: /controller/poles/0: expected a number, {\"re\", \"im\"} or \"-inf\""},
       {"replay log.csv --strategy sideways -o out.csv",
-       "gait-log: --strategy: unknown strategy 'sideways': expected combined, feedback, step or none"},
+       "gait-log: --strategy: unknown strategy 'sideways': expected combined, feedback, step, none or timing"},
       {"replay log.csv b/log.csv -o out.csv", "gait-log: LOG: At Most 1 required but received 2"},
       {"pushes missing.csv -o out.json", "gait-log: missing.csv: cannot open file"},
   };
