@@ -49,10 +49,7 @@ int main(int argc, char** argv) {
     io::for_flag("--dt", [&] { plan::check_sampling_period(analytic, dt); });
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    sim::FeasibilityOptions fopt;
-    fopt.robot = rob ? &*rob : nullptr;
-    fopt.robot_source = io::source_name(robot_file);
-    fopt.max_step = max_step;
+    const sim::FeasibilityOptions fopt = sim::feasibility_options(rob ? &*rob : nullptr, robot_file, max_step);
     const io::Json feasibility = sim::checked_feasibility(steps, &analytic, fopt, strict);
     // Outputs are committed only once everything succeeded.
     std::unique_ptr<io::OutputFile> json_file;

@@ -103,10 +103,7 @@ int main(int argc, char** argv) {
     const plan::Footsteps& steps = source.walk;
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    sim::FeasibilityOptions fopt;
-    fopt.robot = rob ? &*rob : nullptr;
-    fopt.robot_source = io::source_name(robot_file);
-    fopt.max_step = max_step;
+    const sim::FeasibilityOptions fopt = sim::feasibility_options(rob ? &*rob : nullptr, robot_file, max_step);
     io::Json doc;
     std::unique_ptr<io::OutputFile> traj;
     if (!trajectory.empty()) traj = std::make_unique<io::OutputFile>(trajectory);

@@ -126,13 +126,10 @@ struct RunCommand {
     const robot::Robot robot = robot::load_robot(c.robot);
     sim::SimConfig cfg = c.config();
     cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(c.strategy); });
-    io::for_flag("--dt", [&] { sim::check_control_period(plan::plan_analytic(walk), cfg.dt); });
     // the walk as given (its ideal ZMP on the robot's soles), before anything is written
     const plan::Plan ideal = plan::plan_analytic(walk);
-    sim::FeasibilityOptions fopt;
-    fopt.robot = &robot;
-    fopt.robot_source = io::source_name(c.robot);
-    fopt.max_step = max_step;
+    io::for_flag("--dt", [&] { sim::check_control_period(ideal, cfg.dt); });
+    const sim::FeasibilityOptions fopt = sim::feasibility_options(&robot, c.robot, max_step);
     sim::Feasibility feasibility = sim::check_feasibility(walk, &ideal, fopt);
     sim::report_feasibility(feasibility, strict);
     std::optional<sim::SimPush> push;

@@ -1,5 +1,7 @@
 #include "gaitkit/sim/feasibility.h"
 
+#include "gaitkit/io/json.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -13,6 +15,15 @@
 #include "gaitkit/sim/contact.h"
 
 namespace gaitkit::sim {
+
+FeasibilityOptions feasibility_options(const robot::Robot* robot, const std::string& robot_file,
+                                       std::optional<double> max_step) {
+  FeasibilityOptions o;
+  o.robot = robot;
+  o.robot_source = io::source_name(robot_file);
+  o.max_step = max_step;
+  return o;
+}
 
 const char* to_string(ViolationKind k) {
   switch (k) {

@@ -55,6 +55,11 @@ struct FeasibilityOptions {
   std::string context;                  ///< prefix of the messages, e.g. "after the reactive steps"
 };
 
+/// The options of a tool's check: the robot (nullptr: the default sole) read from
+/// `robot_file` (named in the block as io::source_name gives it) and the --max-step override.
+FeasibilityOptions feasibility_options(const robot::Robot* robot, const std::string& robot_file,
+                                       std::optional<double> max_step);
+
 struct Feasibility {
   std::vector<Violation> violations;
   std::string soles;                ///< what the ZMP was checked against ("" when no plan was given)
