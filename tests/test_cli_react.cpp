@@ -1,6 +1,7 @@
 // gait-react as users run it: the three modes and one test per class of bad input.
 #include <gtest/gtest.h>
 
+#include "gaitkit/io/text.h"
 #include "gaitkit/plan/plan_io.h"
 #include "support/plans.h"
 #include "support/test_support.h"
@@ -126,6 +127,9 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
       {single_doc().dump(), "--max-deviation 0.00001", 3,
        "gait-react: numerical failure: infeasible bounds: no foot placement within the bounds meets the terminal condition"},
       {rest, "--at 2.5 --push missing.json", 2, "missing.json: cannot open file"},
+      {rest, "--at 2.5 --change 4:x=0.5 --timing", 2, "--timing needs --push"},
+      {rest, "--at 2.3 --push " + push_file() + " --timing --min-swing-time 0.8 --max-step-time 0.6", 2,
+       "--min-swing-time: longer than --max-step-time"},
   };
   for (const auto& c : cases) {
     const auto o = run_in(c.doc, c.args);
@@ -133,4 +137,62 @@ TEST(GaitReactCli, BadInputExitCodesAndMessages) {
     EXPECT_EQ(o.err, (c.message.rfind("gait-react: ", 0) == 0 ? c.message : "gait-react: " + c.message) + "\n") << c.args;
     EXPECT_FALSE(o.left_output) << c.args;
   }
+}
+
+namespace {
+// gait-react --push on the shipped walk and push at t (straight.json: single support of
+// step 3 over [2.7, 3.4) s), with extra flags; the output document.
+io::Json react_to_shipped_push(double t, const std::string& flags) {
+  test::TempDir tmp;
+  const std::string walk = (test::source_dir() / "data/plans/straight.json").string();
+  const auto r = test::run(react_tool() + " " + walk + " --at " + io::format_number(t) + " --push " + push_file() + " " +
+                           flags + " -o " + (tmp / "o.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return io::load_document((tmp / "o.json").string(), "footsteps").root;
+}
+}  // namespace
+
+// --timing with the bounds collapsed to the walk's single support (0.7 s) is the reaction
+// without it: same steps, a "timing" block saying nothing changed.
+TEST(GaitReactCli, TimingWithCollapsedBoundsIsThePlainReaction) {
+  const io::Json plain = react_to_shipped_push(3.1, "");
+  const io::Json timed = react_to_shipped_push(3.1, "--timing --min-swing-time 0.7 --max-step-time 0.7");
+  EXPECT_EQ(plain["steps"], timed["steps"]);
+  EXPECT_FALSE(plain["reaction"].contains("timing"));
+  ASSERT_TRUE(timed["reaction"].contains("timing"));
+  EXPECT_FALSE(timed["reaction"]["timing"]["changed"].get<bool>());
+  EXPECT_EQ(timed["reaction"]["timing"]["step"].get<int>(), 3);
+}
+
+// A forward push 0.4 s into the single support: landing sooner shrinks the step change
+// (react/step_timing.h); the walk's stance step carries the new single support, a whole
+// number of --dt within the bounds, and the remaining time is what the block says.
+TEST(GaitReactCli, TimingLandsSoonerAndShrinksTheStepChange) {
+  const io::Json plain = react_to_shipped_push(3.1, "");
+  const io::Json timed = react_to_shipped_push(3.1, "--timing --dt 0.005");
+  const io::Json& tb = timed["reaction"]["timing"];
+  ASSERT_TRUE(tb["changed"].get<bool>()) << tb.dump();
+  const double before = tb["remaining_single_support_before_s"], after = tb["remaining_single_support_s"];
+  const double ss = tb["single_support_s"];
+  EXPECT_NEAR(before, 0.3, 1e-12);
+  EXPECT_LT(after, before);
+  EXPECT_NEAR(ss - after, 0.4, 1e-12);  // elapsed
+  EXPECT_NEAR(ss / 0.005, std::round(ss / 0.005), 1e-9);
+  EXPECT_GE(ss, 0.4 - 1e-12);
+  EXPECT_DOUBLE_EQ(timed["steps"][3]["single_support"].get<double>(), ss);
+  const auto delta = [](const io::Json& doc) {
+    for (const auto& m : doc["reaction"]["modified_steps"])
+      if (m["index"] == 4) return std::hypot(m["delta"][0].get<double>(), m["delta"][1].get<double>());
+    return 0.0;
+  };
+  EXPECT_GT(delta(plain), 0.05);
+  EXPECT_LT(delta(timed), delta(plain));
+}
+
+// The lock (gait-sim's 0.2 s): a push 0.15 s before step 4 lands leaves it where it is.
+TEST(GaitReactCli, LockedSwingFootKeepsItsPosition) {
+  const io::Json locked = react_to_shipped_push(3.25, "");
+  const io::Json unlocked = react_to_shipped_push(3.25, "--lock 0");
+  EXPECT_EQ(locked["steps"][4]["position"], io::Json::parse(test::read_file(test::source_dir() / "data/plans/straight.json"))["steps"][4]["position"]);
+  EXPECT_NE(unlocked["steps"][4]["position"], locked["steps"][4]["position"]);
 }

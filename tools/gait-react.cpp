@@ -12,9 +12,11 @@
 #include "gaitkit/plan/sampler.h"
 #include "gaitkit/react/placement.h"
 #include "gaitkit/react/push_reaction.h"
+#include "gaitkit/react/timing_flags.h"
 #include "gaitkit/react/replan.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/feasibility.h"
+#include "gaitkit/sim/timed_step.h"
 
 namespace {
 
@@ -51,7 +53,9 @@ int main(int argc, char** argv) {
         "  # immediate modification of step 4 at t = 2.5 s (Fig. 2)\n"
         "  gait-react data/plans/straight.json --at 2.5 --change 4:x=0.7,y=0.12 --trajectory traj.csv -o changed.json\n"
         "  # a push: ZMP disturbance, selector, reactive step on the next 3 steps\n"
-        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n\n"
+        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json -o walk.json\n"
+        "  # the same push, the current step's timing adapted too (the \"timing\" block of \"reaction\")\n"
+        "  gait-react data/plans/straight.json --at 3.1 --push data/pushes/estimated.json --timing -o timed.json\n\n"
         "Feasibility: the new walk's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m\n"
         "sole), its steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
         "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"
@@ -81,14 +85,24 @@ int main(int argc, char** argv) {
     app.add_option("--window", window, "free steps of the reactive window (--push)")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
     std::optional<double> max_step;
-    bool strict = false;
+    bool strict = false, timing = false;
+    double lock = 0.2;
+    react::TimingLimits limits;
     app.add_option("--max-step", max_step, "reach checked: longest step, m (default: the robot's max_step)")
         ->check(io::cli::positive());
     app.add_flag("--strict", strict, "an infeasible result is an error (exit 3, no output)");
+    app.add_option("--lock", lock, "--push: steps landing sooner than this after --at keep their position, s (gait-sim's)")
+        ->check(io::cli::non_negative());
+    app.add_flag("--timing", timing,
+                 "--push in single support: the remaining single-support time chosen with the step (gait-sim's timing "
+                 "strategy; a whole number of --dt)");
+    react::add_timing_flags(&app, limits, "--timing: ");
     if (auto rc = io::cli::parse(app, argc, argv)) return *rc;
     io::check_outputs({{"-o", output}, {"--trajectory", trajectory}}, {{"FILE", input}, {"--push", push_file}, {"--robot", robot_file}});
     if (!change.empty() && !push_file.empty()) throw InputError("--change and --push are exclusive");
     if ((!change.empty() || !push_file.empty()) && std::isnan(at)) throw InputError("--change and --push need --at");
+    if (timing && push_file.empty()) throw InputError("--timing needs --push");
+    react::check_timing_flags(limits);
 
     react::PlacementOptions popt;
     popt.terminal = terminal == "foot" ? react::Terminal::Foot : react::Terminal::Zmp;
@@ -148,8 +162,13 @@ int main(int argc, char** argv) {
       } else {
         throw InputError(io::source_name(push_file) + ": /: no \"support\" and no --robot: the support bounds are needed by (28)");
       }
+      ropt.locked = sim::locked_steps(current, steps.steps.size(), at, lock);
+      const sim::StepTimingContext ctx{dt, lock, window, sim::single_support_durations(current, steps.steps.size()), limits};
       const react::PushReaction r = io::for_flag("--at", [&] {  // --weights: the window's free steps
-        return io::for_flag<react::WeightsError>("--weights", [&] { return react::react_to_push(steps, current, at, push, ropt); });
+        return io::for_flag<react::WeightsError>("--weights", [&] {
+          return timing ? sim::react_to_push_timed(steps, current, at, push, ropt, ctx)
+                        : react::react_to_push(steps, current, at, push, ropt);
+        });
       });
       doc = plan::footsteps_to_json(r.walk, source.extra);
       doc["reaction"] = react::push_reaction_to_json(r, steps);

@@ -17,6 +17,7 @@
 #include "gaitkit/io/progress.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
+#include "gaitkit/react/timing_flags.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/feasibility.h"
 #include "gaitkit/sim/plant_choice.h"
@@ -38,7 +39,7 @@ struct Common {
   std::string poles, strategy = "combined";
   bool limit = false;
   double max_dev = 0.25;
-  double min_swing = 0.4, max_step_time = 1.0, timing_weight = 1.0;
+  react::TimingLimits timing;
   int window = 3;
   std::uint64_t seed = 1;
   sim::PlantChoice plant;
@@ -56,14 +57,7 @@ struct Common {
     app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(non_negative());
     app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: the steps cannot move)")
         ->check(non_negative());
-    app->add_option("--min-swing-time", min_swing,
-                    "timing strategy: the shortest single support of a step (the swing's minimum time), s")
-        ->check(positive());
-    app->add_option("--max-step-time", max_step_time, "timing strategy: the longest single support of a step, s")
-        ->check(positive());
-    app->add_option("--timing-weight", timing_weight,
-                    "timing strategy: cost of a timing change against the step change, m^2/s^2 (0: always the soonest landing)")
-        ->check(non_negative());
+    react::add_timing_flags(app, timing);
     app->add_option("--window", window, "free steps of the reactive window")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
     app->add_option("--fall-distance", fall, "COG deviation declared a fall, m")->check(positive());
@@ -89,8 +83,8 @@ struct Common {
     c.lock = lock;
     c.max_deviation = max_dev;  // 0: no step may move
     c.window = window;
-    if (!(min_swing <= max_step_time)) throw InputError("--min-swing-time: longer than --max-step-time");
-    c.timing = {min_swing, max_step_time, timing_weight};
+    react::check_timing_flags(timing);
+    c.timing = timing;
     c.fall_distance = fall;
     c.settle = settle;
     c.sensors.force = {force_std, 0, force_delay};

@@ -251,6 +251,13 @@ io::Json push_reaction_to_json(const PushReaction& r, const plan::Footsteps& ref
   j["modified_steps"] = steps;
   j["window_steps"] = r.window_steps;
   if (r.placement) j["window_qp"] = placement_to_json(*r.placement, r.window);
+  if (r.timing)
+    j["timing"] = {{"step", r.timing->step},
+                   {"changed", r.timing->changed},
+                   {"remaining_single_support_before_s", r.timing->remaining_before},
+                   {"remaining_single_support_s", r.timing->remaining},
+                   {"single_support_before_s", r.timing->single_support_before},
+                   {"single_support_s", r.timing->single_support}};
   return j;
 }
 

@@ -19,6 +19,7 @@
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/placement.h"
+#include "gaitkit/react/step_timing.h"
 #include "gaitkit/robot/robot.h"
 
 namespace gaitkit::react {
@@ -58,6 +59,7 @@ struct PushReaction {
   std::vector<Eigen::Vector2d> deltas;  ///< per walk step (x, y)
   plan::Footsteps walk;                 ///< the modified walk
   plan::Plan trajectory;                ///< original before t, re-planned after
+  std::optional<TimingChange> timing;   ///< the timing strategy's choice (sim/timed_step.h), when asked
 };
 
 /// InputError unless a reactive step can start at t: inside the walk (check_inside_walk)

@@ -31,6 +31,17 @@ struct TimingChoice {
   bool changed = false;  ///< not the current plan's
 };
 
+/// What the timing strategy did to the current step at a reactive step (gait-react's
+/// "timing" block of the reaction).
+struct TimingChange {
+  int step = -1;                      ///< the stance step whose single support it is
+  double remaining_before = 0;        ///< s: the remaining single support of the current plan
+  double remaining = 0;               ///< s: the chosen one
+  double single_support_before = 0;   ///< s: the whole single support of the current plan
+  double single_support = 0;          ///< s: the chosen one
+  bool changed = false;
+};
+
 /// The remaining single-support time for a step change of cost `cost` at the current
 /// remaining time tau_c, `elapsed` s into the single support, tau_0 the walk's own remaining
 /// time, control period dt (see above).

@@ -64,9 +64,7 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
   if (cfg.limit_poles) poles_ = {0.0, -w_nominal, -INFINITY};
   use_feedback_ = cfg.strategy != Strategy::None;
   use_stepping_ = cfg.strategy == Strategy::Combined || cfg.strategy == Strategy::Step || cfg.strategy == Strategy::Timing;
-  single_support0_.assign(walk.steps.size(), 0.0);
-  for (const auto& s : plan.segments())
-    if (s.spec.phase == plan::Phase::SS && s.spec.step >= 0) single_support0_[std::size_t(s.spec.step)] = s.spec.duration;
+  timing_ = {cfg.dt, cfg.lock, cfg.window, single_support_durations(plan, walk.steps.size()), cfg.timing};
   reaction_.window = cfg.window;
   reaction_.mass = mass_;
   reaction_.placement.max_deviation = cfg.max_deviation;
@@ -257,7 +255,9 @@ void ClosedLoop::react(Plant& plant, double t) {
   }
   last_replan_ = t;
   std::optional<react::PushReaction> r = reactive_step_within_reach(walk_, plan_, t, shift, reaction_);
-  if (cfg_.strategy == Strategy::Timing) adapt_timing(t, shift, r);
+  if (cfg_.strategy == Strategy::Timing)
+    if (std::optional<TimedStep> timed = adapt_step_timing(walk_, plan_, t, now_.ideal, shift, reaction_, r, timing_))
+      if (timed->step) r = std::move(timed->step);
   if (!r) return;
   walk_ = r->walk;
   plan_ = r->trajectory;
@@ -266,75 +266,6 @@ void ClosedLoop::react(Plant& plant, double t) {
   ++res_.replans;
   res_.replan_times.push_back(grid_->at(std::int64_t(std::llround(t / cfg_.dt))));
   plant.follow(walk_, plan_);
-}
-
-void ClosedLoop::adapt_timing(double t, const std::array<Eigen::Vector2d, 2>& shift,
-                              std::optional<react::PushReaction>& r) {
-  const plan::Segment& seg = plan_.segments()[now_.ideal.segment];
-  if (seg.spec.phase != plan::Phase::SS || now_.ideal.segment + 1 >= plan_.segments().size()) return;
-  const int stance = seg.spec.step;
-  // the QP cost (19) of the step change at the current timing (Q = 1); no feasible step:
-  // a cost that makes the soonest landing the choice
-  double cost = 1e3;
-  if (r) {
-    cost = 0;
-    for (int s : r->window_steps) cost += r->deltas[std::size_t(s)].squaredNorm();
-  }
-  // the single support began at the first of the plan's segments on this stance (a re-plan
-  // splits the segment it happens in)
-  std::size_t first = now_.ideal.segment;
-  while (first > 0 && plan_.segments()[first - 1].spec.phase == plan::Phase::SS &&
-         plan_.segments()[first - 1].spec.step == stance)
-    --first;
-  const double elapsed = t - plan_.segments()[first].t_start, tau_c = seg.t_end() - t;
-  const react::TimingChoice choice = react::choose_remaining_time(
-      cost, now_.omega, elapsed, tau_c, single_support0_[std::size_t(stance)] - elapsed, cfg_.dt, cfg_.timing);
-  if (!choice.changed) return;
-  // The walk with the new timing. Its feet move first by what the new timing asks of the
-  // undisturbed walk (the window solutions from the ideal state under the new and the
-  // current timing differ: the walk's feet fit its own timing only; locked feet stay), then
-  // the reactive step on it from the disturbed state, as combined does.
-  plan::ComState ideal;
-  for (int a = 0; a < 2; ++a) ideal[a] = Eigen::Vector2d(now_.ideal.axis[a].x, now_.ideal.axis[a].v);
-  plan::Footsteps walk = react::with_single_support(walk_, stance, choice.duration);
-  const auto attempt = [](auto&& f) {
-    try {
-      f();
-      return true;
-    } catch (const InputError&) {
-      return false;
-    } catch (const NumericalError&) {
-      return false;
-    }
-  };
-  plan::Plan plan;
-  const auto plan_from_ideal = [&] { plan = react::splice(plan_, t, react::replan_from(walk, walk_, plan_, t, ideal)); };
-  if (!attempt(plan_from_ideal)) return;
-  const std::vector<double> land = landing_times(plan, walk.steps.size());
-  react::PushReactionOptions opt = reaction_;
-  opt.locked.clear();  // the lock holds the position: a step landing sooner than the lock may not move
-  for (std::size_t s = 0; s < walk.steps.size(); ++s)
-    if (land[s] - t < cfg_.lock) opt.locked.push_back(int(s));
-  react::PlacementOptions unbounded = reaction_.placement;
-  unbounded.max_deviation.reset();
-  unbounded.use_document_bounds = false;
-  std::vector<int> steps;
-  react::Placement before, after;
-  const bool solved = attempt([&] {
-    before = react::place_footsteps(react::cut_window(walk_, plan_, t, ideal, cfg_.window, &steps), unbounded);
-    after = react::place_footsteps(react::cut_window(walk, plan, t, ideal, cfg_.window, &steps), unbounded);
-  });
-  if (!solved) return;
-  Eigen::Vector2d last = Eigen::Vector2d::Zero();
-  for (int i : react::free_steps(after.result)) {
-    const int s = steps[std::size_t(i)];
-    if (std::find(opt.locked.begin(), opt.locked.end(), s) != opt.locked.end()) continue;
-    last = after.result.steps[std::size_t(i)].position.head<2>() - before.result.steps[std::size_t(i)].position.head<2>();
-    walk.steps[std::size_t(s)].position.head<2>() += last;
-  }
-  for (std::size_t s = std::size_t(steps.back()) + 1; s < walk.steps.size(); ++s) walk.steps[s].position.head<2>() += last;
-  if (!attempt(plan_from_ideal)) return;
-  if (std::optional<react::PushReaction> timed = reactive_step_within_reach(walk, plan, t, shift, opt)) r = std::move(timed);
 }
 
 // --- feedback (6)-(9), ERRATA E1: z = p_cmd - p_ideal + p_F, u = k . [x_dis, xdot_dis, z].

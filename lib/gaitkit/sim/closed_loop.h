@@ -43,6 +43,7 @@
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/react/step_timing.h"
+#include "gaitkit/sim/timed_step.h"
 #include "gaitkit/robot/robot.h"
 #include "gaitkit/sim/early_stop.h"
 #include "gaitkit/sim/plant.h"
@@ -168,9 +169,6 @@ class ClosedLoop {
   void estimate();
   void select();
   void react(Plant& plant, double t);
-  /// The timing strategy: the reactive step `r` (from the current timing) again with the
-  /// remaining single-support time chosen for its cost (react/step_timing.h), when it changes.
-  void adapt_timing(double t, const std::array<Eigen::Vector2d, 2>& shift, std::optional<react::PushReaction>& r);
   void feedback();
   void actuate(Plant& plant, double t, const Eigen::Vector3d& push);
   /// t_reported: t as the log shows it (k dt at dt's precision, io::TimeGrid)
@@ -189,7 +187,7 @@ class ClosedLoop {
   bool use_feedback_, use_stepping_;
   react::PushReactionOptions reaction_;
   std::size_t n_ticks_ = 0;
-  std::vector<double> single_support0_;  ///< the walk's single-support duration per step (0: none)
+  StepTimingContext timing_;  ///< the timing strategy's (sim/timed_step.h)
   bool early_stop_applies_ = false;
   DeviationModel deviation_;
 
