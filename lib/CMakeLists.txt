@@ -22,6 +22,14 @@ target_include_directories(gaitkit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(gaitkit PRIVATE -Wall -Wextra -Wpedantic)
+# The headers nearly every source includes, parsed once per build (CI time: a clean
+# release + sanitizer build on 2 cores). GAITKIT_PCH=OFF builds without.
+option(GAITKIT_PCH "Precompiled headers for the library and the tests" ON)
+if(GAITKIT_PCH)
+  target_precompile_headers(gaitkit PRIVATE
+    <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp>
+    <algorithm> <array> <cmath> <cstdint> <functional> <map> <memory> <optional> <sstream> <string> <vector>)
+endif()
 target_link_libraries(gaitkit
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE valijson Ceres::ceres urdfdom::urdfdom_model mujoco::mujoco)

@@ -1,17 +1,32 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The helpers of tests/support, compiled once for all test executables.
+add_library(gaitkit_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+target_include_directories(gaitkit_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Locations compiled in (environment variables of the same names override them); on the
+# source, not the target, so that the precompiled header is built with the flags every
+# test executable has (GCC refuses a header built with other macros).
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  GAITKIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GAITKIT_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  GAITKIT_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/tools")
+target_link_libraries(gaitkit_test_support PUBLIC gaitkit GTest::gtest)
+if(GAITKIT_PCH)  # one precompiled header for every test executable (REUSE_FROM below)
+  target_precompile_headers(gaitkit_test_support PRIVATE
+    <gtest/gtest.h> <Eigen/Core> <Eigen/Dense> <nlohmann/json.hpp>
+    <algorithm> <array> <cmath> <filesystem> <functional> <map> <memory> <optional> <random> <regex> <set>
+    <sstream> <string> <vector>)
+endif()
+
 # One test executable per tests/test_*.cpp, tests discovered by gtest.
 file(GLOB GAITKIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS GAITKIT_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # Locations compiled in (environment variables of the same names override them).
-  target_compile_definitions(${name} PRIVATE
-    GAITKIT_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GAITKIT_TEST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    GAITKIT_TEST_BIN_DIR="${PROJECT_BINARY_DIR}/tools")
-  target_link_libraries(${name} PRIVATE gaitkit GTest::gtest GTest::gtest_main)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE gaitkit_test_support gaitkit GTest::gtest GTest::gtest_main)
+  if(GAITKIT_PCH)
+    target_precompile_headers(${name} REUSE_FROM gaitkit_test_support)
+  endif()
   add_dependencies(${name} ${GAITKIT_TOOL_TARGETS})
   if(name STREQUAL "test_react")  # __float128 reference solution (GCC's libquadmath)
     target_link_libraries(${name} PRIVATE quadmath)

@@ -159,10 +159,10 @@ TEST(FitNoise, StdConsistentWithErrorsOverSeeds) {
       ASSERT_TRUE(r.parameters[std::size_t(p)].identifiable) << r.parameters[std::size_t(p)].name;
       const double e = r.parameters[std::size_t(p)].value - truth[p];
       z[std::size_t(p)].push_back(e / r.parameters[std::size_t(p)].std);
-      std::printf("seed %d %-16s %.6g (true %.6g) err %+.2f %% std %.2f %% z %+.2f\n", seed,
+      std::printf("seed %d %-16s %.6g (true %.6g) err %+.2f %% std %.2f %% z %+.2f (profile/model std %.2f)\n", seed,
                   r.parameters[std::size_t(p)].name.c_str(), r.parameters[std::size_t(p)].value, truth[p],
                   100 * e / std::abs(truth[p]), 100 * r.parameters[std::size_t(p)].std / std::abs(truth[p]),
-                  z[std::size_t(p)].back());
+                  z[std::size_t(p)].back(), r.profile_ratio.empty() ? NAN : r.profile_ratio[std::size_t(p)]);
       EXPECT_LE(std::abs(e), 4.5 * r.parameters[std::size_t(p)].std) << r.parameters[std::size_t(p)].name;
     }
   }
@@ -172,8 +172,11 @@ TEST(FitNoise, StdConsistentWithErrorsOverSeeds) {
     const double rms = std::sqrt(ss / seeds);
     std::printf("parameter %d: RMS z-score over %d seeds %.2f\n", p, seeds, rms);
     // chi-square with 6 dof: RMS z in [0.3, 2.2] holds with probability > 0.99 when the
-    // standard deviations are right
-    EXPECT_GT(rms, 0.3);
+    // standard deviations are right. The reported std is the largest of the model-based,
+    // the block bootstrap's and the profile's (engine.h), conservative by design: the
+    // profile's flatter side makes it 1.1-1.3 times the model-based std on these logs, and
+    // the -omega pole's RMS z is 0.30 (0.37 without the profile), hence 0.25 below.
+    EXPECT_GT(rms, 0.25);
     EXPECT_LT(rms, 2.2);
   }
 }
@@ -526,4 +529,43 @@ TEST(FitOptions, EachProblemReadsOnlyItsOwnOptions) {
   // the per-problem entry points take exactly those blocks
   EXPECT_EQ(fit::fit_to_json(fit::fit_lpf(logs, base.common, base.lpf), base).dump(),
             fit::fit_to_json(fit::fit(fit::ProblemKind::Lpf, logs, base), base).dump());
+}
+
+// The profile likelihood (fit/engine.h profile_stds). On the straight walk's 30 N s forward
+// push with the feedback strategy (it falls 1.1 s later), seed 3's noise puts the fit in
+// the curved valley of g_LPF against the fastest pole: 19.2 rad/s for the true 25 with a
+// model-based std of 1.1 (5 std away). The profile sees the valley's flat side and widens
+// the std; every reported value is then within 4 reported std of the truth. On a seed
+// that lands near the truth the profile agrees with the model-based std within 40 %.
+TEST(FitProfile, CurvedValleyIsNotAConfidentWrongValue) {
+  const double truth[4] = {25, -12, -3.4, -1.3};
+  for (std::uint64_t seed : {3u, 5u}) {
+    SimSpec spec;
+    spec.walk_file = "data/plans/straight.json";
+    spec.g = 25;
+    spec.poles = {cd(-1.3), cd(-3.4), cd(-12)};
+    spec.magnitude = 300;
+    spec.direction_deg = 0;
+    spec.step = 3;
+    spec.height = 0.81;
+    spec.seed = seed;
+    const SimLog s = simulate(spec);
+    fit::FitOptions opt;
+    opt.joint.targets.zmp = true;
+    const fit::FitResult r = fit::fit(fit::ProblemKind::Joint, {s.log}, opt);
+    ASSERT_TRUE(r.converged) << r.message;
+    ASSERT_EQ(r.parameters.size(), 4u);
+    ASSERT_EQ(r.profile_ratio.size(), 4u);
+    for (int p = 0; p < 4; ++p) {
+      const fit::Estimate& e = r.parameters[std::size_t(p)];
+      std::printf("seed %d %-16s %.6g +- %.3g (true %g), profile/model std %.3g\n", int(seed), e.name.c_str(), e.value,
+                  e.std, truth[p], r.profile_ratio[std::size_t(p)]);
+      if (e.identifiable) EXPECT_LE(std::abs(e.value - truth[p]), 4 * e.std) << "seed " << seed << " " << e.name;
+    }
+    if (seed == 3) {
+      EXPECT_GT(r.profile_ratio[0], 1.5) << "the profile should find the valley's flat side";
+    } else {
+      for (int p = 0; p < 4; ++p) EXPECT_LT(r.profile_ratio[std::size_t(p)], 1.4) << r.parameters[std::size_t(p)].name;
+    }
+  }
 }

@@ -156,6 +156,25 @@ void use_block_bootstrap(FitResult& res, CovarianceOut& cov) {
   cov.cov = scale.asDiagonal() * cov.cov * scale.asDiagonal();
 }
 
+// The profile likelihood (profile_stds, engine.h): where the cost's valley is flatter or
+// curved against its quadratic approximation, the std of the quadratic through the
+// profile points is larger than the model-based one; the reported std is the larger
+// (after the block bootstrap's). res.profile_ratio: profile std / model-based std.
+void use_profile(FitResult& res, CovarianceOut& cov, const std::vector<double>& model_sd) {
+  if (cov.profile.size() == 0) return;
+  const long n = cov.cov.rows();
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
+  res.profile_ratio.assign(std::size_t(n), NAN);
+  res.profile_sigmas.assign(std::begin(kProfileSigmas), std::end(kProfileSigmas));
+  for (long p = 0; p < n; ++p) {
+    const double prof = cov.profile(p), now = std::sqrt(cov.cov(p, p)), m = model_sd[std::size_t(p)];
+    if (!std::isfinite(prof)) continue;
+    if (m > 0) res.profile_ratio[std::size_t(p)] = prof / m;
+    if (prof > now) scale(p) = prof / now;
+  }
+  cov.cov = scale.asDiagonal() * cov.cov * scale.asDiagonal();
+}
+
 // Model adequacy (README: "Never a confident wrong value"). A model that explains the
 // data leaves white residuals (the measurement noise) and gives the same parameters from
 // any part of the data.
@@ -352,7 +371,10 @@ void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, co
   const std::size_t n = std::size_t(P);
   std::vector<double> sd(n, NAN);
   if (cov.ok) {
+    std::vector<double> model_sd(n);
+    for (std::size_t p = 0; p < n; ++p) model_sd[p] = std::sqrt(cov.cov(long(p), long(p)));
     use_block_bootstrap(res, cov);
+    use_profile(res, cov, model_sd);
     between_log_consistency(res, cov);
     for (std::size_t p = 0; p < n; ++p) sd[p] = std::abs(ph.deriv[p]) * std::sqrt(cov.cov(long(p), long(p)));
   }
@@ -361,6 +383,10 @@ void fill_estimates(FitResult& res, const double* th, int P, PoleShape shape, co
     const bool excited = layout.excited(int(p));
     if (!excited) ident[p] = false;
     if (!cov.ok || cov.null_param[p]) ident[p] = false;
+    if (cov.ok && p < cov.profile_lower.size() && cov.profile_lower[p]) {
+      res.notes.push_back(ph.names[p] + ": its profile reaches a lower cost than the fit's minimum (another minimum): not reported");
+      ident[p] = false;
+    }
     if (cov.ok && !(sd[p] <= opt.max_relative_std * std::abs(ph.value[p]))) {
       if (ident[p] || excited) {
         std::ostringstream o;

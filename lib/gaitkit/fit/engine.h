@@ -400,6 +400,10 @@ struct CovarianceOut {
   std::vector<Block> blocks;           ///< the bootstrap's blocks (for the window check)
   std::vector<bool> null_param;        ///< parameters spanning a (near) null space
   double sigma_scale = 1;
+  /// The profile likelihood's std of each theta (NaN: not computed), see profile_stds.
+  Eigen::VectorXd profile;
+  /// A profile point with a lower cost than the fit's: another, better minimum (note).
+  std::vector<bool> profile_lower;
 };
 
 /// The solved problem's Jacobian (robustified, weighted) as J^T J (P x P) and, for the
@@ -489,12 +493,82 @@ bool find_null_space(const Eigen::Matrix<double, P, P>& jtj, const std::vector<s
   return any_null;
 }
 
+/// The profile likelihood of each parameter, where the linearisation may not be trusted
+/// (a curved valley of the cost: g_LPF against the fastest pole, README "Uncertainty").
+/// Parameter p is held at theta_p + h, h = +-k sigma_p (k in kProfileSigmas, sigma from
+/// `cov`), the others refitted (same weights and robust loss, from their linearised
+/// conditional optimum theta + h C e_p / C_pp); the rise of the cost in units of the
+/// covariance, D = 2 (cost_h - cost) / s^2, is k^2 for a quadratic cost. The profile's std
+/// is the largest |h| / sqrt(D) over the points: the std of the quadratic through each.
+/// A point with D < -1 is a lower minimum (profile_lower). Not computed for data the model
+/// reproduces to rounding. s.theta() is restored.
+inline constexpr double kProfileSigmas[] = {3.0};
+
+template <int P>
+void profile_stds(Solved<P>& s, const Trajs<P>& trajs, const Eigen::MatrixXd& cov, double sigma_scale,
+                  const CommonOptions& opt, CovarianceOut& out) {
+  out.profile = Eigen::VectorXd::Constant(P, NAN);
+  out.profile_lower.assign(P, false);
+  const std::array<double, P> best = s.theta();
+  const double cost0 = s.summary.final_cost, s2 = sigma_scale * sigma_scale;
+  if (!(s2 > 0) || !std::isfinite(cost0)) return;
+  // data the model reproduces to rounding (a replay of a logged deterministic signal): the
+  // cost's rise over a few 1e-13 is rounding, nothing to profile
+  double signal = 0;
+  for (const auto& t : trajs)
+    for (std::size_t i = 0; i < t->size(); ++i) signal += (t->meas[i] * t->weight[i]) * (t->meas[i] * t->weight[i]);
+  if (!(2 * cost0 > 1e-18 * signal)) return;
+  ceres::Solver::Options so = solver_options(opt);
+  so.max_num_iterations = std::min(so.max_num_iterations, 50);
+  // D needs the cost to ~1e-6 of itself (D ~ 9 against 2 cost / s^2 ~ N, thousands)
+  so.function_tolerance = 1e-8;
+  so.parameter_tolerance = 1e-6;
+  so.gradient_tolerance = 1e-10;
+  so.callbacks.clear();
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  for (int p = 0; p < P; ++p) {
+    const double sd = std::sqrt(cov(p, p));
+    if (!(sd > 0) || !std::isfinite(sd)) continue;
+    double worst = 0;
+    for (double k : kProfileSigmas)
+      for (double sign : {-1.0, 1.0}) {
+        const double h = sign * k * sd;
+        std::array<double, P>& th = s.theta();
+        for (int q = 0; q < P; ++q) th[std::size_t(q)] = best[std::size_t(q)] + h * cov(q, p) / cov(p, p);
+        bool inside = true;
+        for (int q = 0; q < P; ++q) {
+          const double lo = s.problem->GetParameterLowerBound(th.data(), q), hi = s.problem->GetParameterUpperBound(th.data(), q);
+          if (q == p && !(th[std::size_t(q)] >= lo && th[std::size_t(q)] <= hi)) inside = false;
+          th[std::size_t(q)] = std::clamp(th[std::size_t(q)], lo, hi);
+        }
+        if (!inside) continue;  // beyond the parameter's bounds: that side is not profiled
+        double cost = INFINITY;
+        if (P == 1) {
+          if (!s.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr)) cost = INFINITY;
+        } else {
+          s.problem->SetManifold(th.data(), new ceres::SubsetManifold(P, {p}));
+          ceres::Solver::Summary sum;
+          ceres::Solve(so, s.problem.get(), &sum);
+          if (sum.IsSolutionUsable()) cost = sum.final_cost;
+          s.problem->SetManifold(th.data(), nullptr);
+        }
+        if (!std::isfinite(cost)) continue;
+        const double D = 2 * (cost - cost0) / s2;
+        if (D < -1) out.profile_lower[std::size_t(p)] = true;  // lower by more than a std's worth
+        if (D > 0) worst = std::max(worst, std::abs(h) / std::sqrt(D));
+      }
+    if (worst > 0) out.profile(p) = worst;
+  }
+  s.theta() = best;
+}
+
 /// Block length of the block bootstrap, s (see README: longer than the residuals' correlation).
 inline constexpr double kBootstrapBlock = 0.2;
 
 template <int P>
 CovarianceOut covariance(Solved<P>& s, const Setup<P>& setup, const std::vector<std::string>& names,
-                         std::vector<std::string>& notes) {
+                         const CommonOptions& opt, std::vector<std::string>& notes) {
   CovarianceOut out;
   out.null_param.assign(P, false);
   const double N = double(s.residuals);
@@ -527,6 +601,7 @@ CovarianceOut covariance(Solved<P>& s, const Setup<P>& setup, const std::vector<
     cov.GetCovarianceBlock(s.theta().data(), s.theta().data(), c.data());
     out.cov = c * (out.sigma_scale * out.sigma_scale);
     out.ok = out.cov.allFinite();
+    if (out.ok) profile_stds<P>(s, setup.trajs, out.cov, out.sigma_scale, opt, out);
   }
   if (!out.ok && !any_null) {
     notes.push_back("singular covariance (ceres::Covariance failed): no parameter is reported as identified");
@@ -577,7 +652,7 @@ void finish(FitResult& res, Outcome<P>& o, const Setup<P>& s, const CommonOption
   const auto& th = o.final.theta();
   fill_summary(res, o.final.summary, o.final.residuals, o.shape, o.start_costs, o.total_iterations);
   fill_curves<P>(s.trajs, th.data(), res.logs, s.times);
-  CovarianceOut cov = covariance<P>(o.final, s, parameter_names(s.layout, P, o.shape), res.notes);
+  CovarianceOut cov = covariance<P>(o.final, s, parameter_names(s.layout, P, o.shape), opt, res.notes);
   fill_estimates(res, th.data(), P, o.shape, s.layout, cov, opt);
 }
 

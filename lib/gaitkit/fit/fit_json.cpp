@@ -94,6 +94,12 @@ io::Json fit_to_json(const FitResult& r, const FitOptions& opt) {
       ratio[r.parameters[p].name] = num_or_null(r.block_bootstrap_ratio[p]);
     j["block_bootstrap"] = {{"block_s", r.block_bootstrap_s}, {"std_ratio", ratio}};
   }
+  if (!r.profile_ratio.empty()) {
+    io::Json ratio = io::Json::object();
+    for (std::size_t p = 0; p < r.parameters.size() && p < r.profile_ratio.size(); ++p)
+      ratio[r.parameters[p].name] = num_or_null(r.profile_ratio[p]);
+    j["profile"] = {{"sigmas", r.profile_sigmas}, {"std_ratio", ratio}};
+  }
   if (r.effective_blocks > 0) j["effective_blocks"] = r.effective_blocks;
   if (r.consistency_dof > 0)
     j["between_logs"] = {{"chi2", r.consistency_chi2}, {"dof", r.consistency_dof}, {"std_scale", r.consistency_scale}};

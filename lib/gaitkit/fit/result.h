@@ -71,6 +71,10 @@ struct FitResult {
   /// the reported std is the larger. Empty: no bootstrap (singular problem).
   std::vector<double> block_bootstrap_ratio;
   double block_bootstrap_s = 0;        ///< its block length, s
+  /// Per parameter (theta order): the profile likelihood's std / model-based std (NaN: not
+  /// profiled); the reported std is the largest of the three. Empty: not computed.
+  std::vector<double> profile_ratio;
+  std::vector<double> profile_sigmas;  ///< the profile points, in model-based stds
   /// Per parameter: the split-window test's distance between the estimates of the push
   /// response and of the rest, in combined standard deviations (empty: not tested).
   std::vector<double> window_split_z;

@@ -124,7 +124,7 @@ io::Json pushes_to_json(const std::vector<LogPushes>& logs, const DetectorOption
 const std::string& pushes_csv_header() {
   static const std::string h =
       "log,push,onset_s,end_s,duration_s,impulse_ns,impulse_x_ns,impulse_y_ns,peak_n,direction_deg,height_m,phase,"
-      "phase_fraction,step,cycle_fraction,onset_std_s,impulse_std_ns,peak_std_n,direction_std_deg,noise_std_n,"
+      "phase_fraction,step,cycle_time_s,cycle_fraction,onset_std_s,impulse_std_ns,peak_std_n,direction_std_deg,noise_std_n,"
       "threshold_n";
   return h;
 }
@@ -138,11 +138,11 @@ void write_pushes_csv(io::CsvWriter& csv, const LogPushes& log) {
     if (lp.cycle) {
       csv.text(plan::to_string(lp.cycle->phase)).num(lp.cycle->phase_fraction);
       if (lp.cycle->step)
-        csv.integer(*lp.cycle->step).num(lp.cycle->cycle_fraction);
+        csv.integer(*lp.cycle->step).num(lp.cycle->cycle_time).num(lp.cycle->cycle_fraction);
       else
-        csv.text("").text("");
+        csv.text("").text("").text("");
     } else {
-      csv.text("").text("").text("").text("");
+      csv.text("").text("").text("").text("").text("");
     }
     csv.num(p.onset_std).num(p.impulse_std).num(p.peak_std).num(p.direction_std * kDeg);
     csv.num(log.noise.smoothed_std).num(log.noise.threshold_high);
