@@ -164,3 +164,38 @@ TEST_F(Plots, TrajectoryPlotsTakeThePngEitherWay) {
   EXPECT_TRUE(fs::is_regular_file(tmp_ / "a.png"));
   EXPECT_TRUE(fs::is_regular_file(tmp_ / "b.png"));
 }
+
+// plot-map --pushes: each recorded push (gait-log pushes --csv) lands in the map's cell of
+// its impulse and step-cycle onset, on the nearest direction; the table says the map's
+// outcome there. A push far from every direction, or without a step cycle, says so; a CSV
+// that is not gait-log's is a one-line error, exit 2.
+TEST_F(Plots, RecordedPushesAreListedWithTheMapOutcomeOfTheirCell) {
+  test::write_file(tmp_ / "pushes.csv",
+                   "log,push,onset_s,impulse_ns,direction_deg,phase,step,cycle_time_s\n"
+                   "a.csv,0,2.8,15,2,SS,3,0.1\n"     // cell (20 N s, 0 s): recovered (20 < 40)
+                   "b.csv,0,3.4,45,-3,SS,3,0.7\n"    // cell (40 N s, 0.8 s): fell (40 > 24)
+                   "c.csv,1,2.9,15,120,SS,3,0.1\n"   // 120 deg from the map's only direction
+                   "d.csv,0,0.3,15,0,rest,,\n");     // no step cycle
+  const std::string env = "cd " + q(tmp_.path()) + " && PYTHONPATH=" + q(tmp_ / "hook") +
+                          " GAITKIT_PLOT_REPORT=" + q(tmp_ / "report.jsonl") + " PATH=/usr/bin:$PATH " +
+                          q(test::source_dir() / "scripts/plot-map") + " " + q(map(4));
+  const auto r = test::run(env + " --pushes pushes.csv -o pushes.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "pushes.png"));
+  EXPECT_NE(r.out.find("a.csv#0"), std::string::npos) << r.out;
+  const auto line_of = [&](const std::string& key) {
+    const std::size_t at = r.out.find(key);
+    return at == std::string::npos ? std::string() : r.out.substr(at, r.out.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of("a.csv#0").find("direction 0: combined: recovered"), std::string::npos) << line_of("a.csv#0");
+  EXPECT_NE(line_of("b.csv#0").find("direction 0: combined: fell"), std::string::npos) << line_of("b.csv#0");
+  EXPECT_NE(line_of("c.csv#1").find("no map direction near it"), std::string::npos) << line_of("c.csv#1");
+  EXPECT_NE(line_of("d.csv#0").find("no step cycle"), std::string::npos) << line_of("d.csv#0");
+
+  test::write_file(tmp_ / "other.csv", "log,push,impulse_ns\na.csv,0,15\n");
+  const auto bad = test::run(env + " --pushes other.csv -o bad.png");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "plot-map: other.csv: missing column(s) direction_deg, cycle_time_s in header log,push,impulse_ns "
+                     "(expected the CSV of gait-log pushes --csv)\n");
+  EXPECT_FALSE(fs::exists(tmp_ / "bad.png"));
+}
