@@ -70,7 +70,7 @@ TEST(MujocoPlant, StandsWithConsistentSensors) {
 }
 
 // The closed loop on the multibody robot walks a 6-step walk to the end without falling,
-// the estimated COG on the plan within 2.5 cm RMS and 5 cm at most, the measured ZMP inside
+// the estimated COG on the plan within 1 cm RMS and 2 cm at most, the measured ZMP inside
 // the support polygon in 98 % of the ticks (README states what this is against the targets);
 // two runs are byte-identical.
 TEST(MujocoPlant, WalksDeterministically) {
@@ -89,9 +89,61 @@ TEST(MujocoPlant, WalksDeterministically) {
   std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
               int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
   EXPECT_TRUE(r1.recovered) << r1.fall_reason << " at " << r1.fall_time.value_or(-1);
-  EXPECT_LT(r1.com_tracking_rms, 0.025);
-  EXPECT_LT(r1.com_tracking_max, 0.05);
+  EXPECT_LT(r1.com_tracking_rms, 0.01);  // 0.71 cm measured (IMU over the step, mujoco_plant.cpp)
+  EXPECT_LT(r1.com_tracking_max, 0.02);
   EXPECT_GT(r1.zmp_inside_support_fraction, 0.98);
+}
+
+// The estimator's acceleration (sim::ComAcceleration) on the multibody robot: the 6-step
+// walk, feedback strategy, a 20 N s forward push (200 N for 0.1 s) 0.2 s into the single
+// support of step 2. The chest IMU's acceleration is not the COG's (the legs swing under
+// it): (24) with it reads the gait as force. The kinematic one (the IMU's plus the second
+// difference of the COG's offset from the IMU, from the encoders and the IMU orientation)
+// is the true COG acceleration: (24) then gives the applied push, and its impulse is the
+// push's within 15 % (the ground truth is the log's push column, never read by the controller).
+TEST(MujocoPlant, KinematicComAccelerationSeesThePushNotTheGait) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  const double onset = test::ss_start(walk, 2) + 0.2;
+  const sim::SimPush push = sim::SimPush::with_impulse(20.0, onset, 0.1, 0.0, sim::Profile::Rectangle);
+  struct Measured {
+    double quiet_rms = 0, acc_error_rms = 0, impulse = 0, applied = 0;
+  };
+  auto measure = [&](sim::ComAcceleration acc) {
+    sim::SimConfig cfg;
+    cfg.strategy = sim::Strategy::Feedback;
+    cfg.sensors.com_acceleration = acc;
+    sim::ClosedLoop loop(walk, robot, cfg);
+    sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
+    Measured m;
+    double ss = 0, ea = 0;
+    int n = 0, na = 0;
+    loop.run(plant, push, [&](const sim::Tick& t) {
+      if (t.t >= 0.5 && t.t < onset - 0.05) {  // walking, before the push
+        ss += t.fext_raw.head<2>().squaredNorm();
+        ++n;
+      }
+      if (t.t >= 0.5 && t.t < onset + 0.3) {
+        ea += (t.imu.head<2>() - Eigen::Vector2d(t.a[0], t.a[1])).squaredNorm();
+        ++na;
+      }
+      if (t.t >= onset - 0.02 && t.t < onset + 0.12) {
+        m.impulse += t.fext_raw.x() * cfg.dt;
+        m.applied += t.push.x() * cfg.dt;
+      }
+    });
+    m.quiet_rms = std::sqrt(ss / std::max(1, n));
+    m.acc_error_rms = std::sqrt(ea / std::max(1, na));
+    return m;
+  };
+  const Measured imu = measure(sim::ComAcceleration::Imu), kin = measure(sim::ComAcceleration::Kinematic);
+  std::printf("[ measured ] F_ext (24) while walking, RMS: IMU %.2f N, kinematic %.2f N; acceleration error RMS "
+              "%.3f / %.3f m/s^2; impulse %.2f / %.2f N s (applied %.2f N s)\n",
+              imu.quiet_rms, kin.quiet_rms, imu.acc_error_rms, kin.acc_error_rms, imu.impulse, kin.impulse, kin.applied);
+  EXPECT_NEAR(kin.applied, 20.0, 1e-6);
+  EXPECT_LT(kin.quiet_rms, 0.25 * imu.quiet_rms);
+  EXPECT_LT(kin.acc_error_rms, 0.25 * imu.acc_error_rms);
+  EXPECT_NEAR(kin.impulse, kin.applied, 0.15 * kin.applied);
 }
 
 TEST(MujocoPlantCli, ModelErrorsExit2) {

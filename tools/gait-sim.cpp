@@ -36,7 +36,7 @@ struct Common {
   std::string walk, robot;
   double dt = 0.001, lpf = 20, lock = 0.2, fall = 0.25, settle = 1.0, force_std = 0, torque_std = 0, imu_std = 0;
   double imu_bias = 0, force_delay = 0, imu_delay = 0;
-  std::string poles, strategy = "combined";
+  std::string poles, strategy = "combined", com_acceleration = "imu";
   bool limit = false;
   double max_dev = 0.25;
   react::TimingLimits timing;
@@ -68,6 +68,11 @@ struct Common {
     app->add_option("--imu-bias", imu_bias, "IMU bias, m/s^2")->check(io::cli::number());
     app->add_option("--force-delay", force_delay, "F/T delay, s")->check(non_negative());
     app->add_option("--imu-delay", imu_delay, "IMU delay, s")->check(non_negative());
+    app->add_option("--com-acceleration", com_acceleration,
+                    "acceleration of the estimator (24): imu (the IMU's, the paper) or kinematic (the IMU's plus the COG's "
+                    "relative acceleration from the joint encoders; the same on the LIPM plant); logged as imu_a*")
+        ->check(CLI::IsMember({"imu", "kinematic"}))
+        ->capture_default_str();
     app->add_option("--seed", seed, "noise seed")->check(io::cli::integer_at_least(0));
     app->add_option("--plant", plant.name, "what the controller runs on: lipm (the LIPM it assumes) or mujoco (the multibody model)")
         ->check(CLI::IsMember({"lipm", "mujoco"}))
@@ -91,6 +96,7 @@ struct Common {
     c.sensors.torque = {torque_std, 0, force_delay};
     c.sensors.imu = {imu_std, imu_bias, imu_delay};
     c.sensors.seed = seed;
+    c.sensors.com_acceleration = sim::com_acceleration_from_string(com_acceleration);
     return c;
   }
 };

@@ -92,6 +92,25 @@ struct MujocoPlant::Impl {
   int anchor = 0;                                     ///< foot the COG estimate is relative to
   Eigen::Vector3d anchor_pos = Eigen::Vector3d::Zero();  ///< its estimated world position
   bool first = true;
+  /// The COG's offset from the IMU (world axes) from the encoders and the IMU orientation,
+  /// newest first, and how many are known (ComAcceleration::Kinematic).
+  std::array<Eigen::Vector3d, 3> com_from_imu{};
+  int com_from_imu_known = 0;
+  /// The IMU site's world velocity at the last state: the IMU reads the velocity change over
+  /// the step (see imu_over_step).
+  Eigen::Vector3d imu_vel_prev = Eigen::Vector3d::Zero();
+  /// The IMU's acceleration: the site's velocity change over the step. MuJoCo's
+  /// accelerometer reports the forward pass's qacc, which the implicit integrator does not
+  /// realise with servos this stiff (kv 400 N m s/rad against link inertias of 0.1 kg m^2
+  /// at 1 ms): it differed from the motion by 0.2 m/s^2 RMS while walking. A real IMU
+  /// measures the motion. Needs the state's velocities (mj_comVel).
+  void imu_over_step(bool first_state) {
+    mjtNum v6[6];
+    mj_objectVelocity(mm.model.get(), d.get(), mjOBJ_SITE, mm.index.imu_site, v6, 0);
+    const Eigen::Vector3d v(v6[3], v6[4], v6[5]);
+    if (!first_state) imu_acc = (v - imu_vel_prev) / dt;
+    imu_vel_prev = v;
+  }
   // What the sensors read over the last step: MuJoCo's sensors and contact forces of the
   // forward pass inside mj_step (the state before it, the controls that acted), latched
   // before the kinematics of the new state are computed. A forward pass of the new state
@@ -269,7 +288,10 @@ struct MujocoPlant::Impl {
       anchor_pos += site(other) - site(anchor);
       anchor = other;
     }
-    const Eigen::Vector3d c = anchor_pos + vec3(E->subtree_com + 3 * mm.index.root_body) - site(anchor);
+    const Eigen::Vector3d com_rel = vec3(E->subtree_com + 3 * mm.index.root_body);
+    com_from_imu = {com_rel - vec3(E->site_xpos + 3 * mm.index.imu_site), com_from_imu[0], com_from_imu[1]};
+    com_from_imu_known = std::min(com_from_imu_known + 1, 3);
+    const Eigen::Vector3d c = anchor_pos + com_rel - site(anchor);
     return {c.x(), c.y()};
   }
 };
@@ -315,12 +337,14 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.command_joints(false);
   mj_forward(M, s.d.get());
   s.latch_sensors();
+  s.imu_over_step(true);
   s.other_contacts = 0;
   for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
   s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
   s.anchor = 0;  // the right foot, where the walk puts it
   s.anchor_pos = foot[0];
   s.first = true;
+  s.com_from_imu_known = 0;
   truth_ = {};
   for (int a = 0; a < 2; ++a) truth_.zmp[a] = p0.axis[a].p;
 }
@@ -348,8 +372,14 @@ const SensorReadings& MujocoPlant::measure(const Eigen::Vector3d& push) {
     truth_.a[a] = s.first ? 0.0 : (truth_.v[a] - s.v_prev[a]) / s.dt;
     s.v_prev[a] = truth_.v[a];
   }
-  s.noise.measure(s.ft_right, s.ft_left, s.imu_acc, readings_);
   const std::array<double, 2> c = s.estimate_com(t);
+  // ComAcceleration::Kinematic: the COG's acceleration is the IMU's plus the second
+  // difference of the COG's offset from it; centred on the previous state, whose forward
+  // pass inside mj_step gave the latched IMU reading (the same instant)
+  Eigen::Vector3d acc = s.imu_acc;
+  if (s.setup.com_acceleration == ComAcceleration::Kinematic && s.com_from_imu_known == 3)
+    acc += (s.com_from_imu[0] - 2 * s.com_from_imu[1] + s.com_from_imu[2]) / (s.dt * s.dt);
+  s.noise.measure(s.ft_right, s.ft_left, acc, readings_);
   for (int a = 0; a < 2; ++a) {
     readings_.com[a] = c[a];
     readings_.com_velocity[a] = s.first ? 0.0 : (c[a] - s.est_prev[a]) / s.dt;
@@ -401,6 +431,7 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   mj_kinematics(M, D);
   mj_comPos(M, D);
   mj_comVel(M, D);
+  s.imu_over_step(false);
   if (fc.total.points > 0 && fc.total.force.z() > 0)
     for (int a = 0; a < 2; ++a) truth_.zmp[a] = fc.total.cop(a);
   ++s.k;

@@ -2,7 +2,17 @@
 
 #include <Eigen/Geometry>
 
+#include "gaitkit/io/error.h"
+
 namespace gaitkit::sim {
+
+const char* to_string(ComAcceleration a) { return a == ComAcceleration::Imu ? "imu" : "kinematic"; }
+
+ComAcceleration com_acceleration_from_string(const std::string& s) {
+  for (ComAcceleration a : {ComAcceleration::Imu, ComAcceleration::Kinematic})
+    if (s == to_string(a)) return a;
+  throw InputError("unknown COG acceleration '" + s + "': expected imu or kinematic");
+}
 
 Wrench wrench_at_sensor(const Eigen::Vector3d& f, const Eigen::Vector3d& cop, const Eigen::Vector3d& sensor) {
   Wrench w;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace gaitkit::sim {
@@ -67,17 +68,30 @@ class Channel {
   std::normal_distribution<double> gauss_{0.0, 1.0};
 };
 
+/// Which acceleration the estimator (24) takes for the COG's: the IMU's (the paper: the
+/// base's, which is the COG's only when the IMU sits at the COG and the legs do not move
+/// relative to it) or the kinematic one, the IMU's plus the second derivative of the COG's
+/// offset from the IMU from the joint encoders and the IMU orientation (the COG's own; its
+/// noise is the IMU's). On the LIPM plant both are the COG's.
+enum class ComAcceleration { Imu, Kinematic };
+const char* to_string(ComAcceleration a);
+/// "imu" or "kinematic"; InputError naming the value otherwise.
+ComAcceleration com_acceleration_from_string(const std::string& s);
+
 struct SensorSetup {
   ChannelNoise force{0, 0, 0};   ///< N
   ChannelNoise torque{0, 0, 0};  ///< N m
   ChannelNoise imu{0, 0, 0};     ///< m/s^2
   std::uint64_t seed = 1;
+  ComAcceleration com_acceleration = ComAcceleration::Imu;  ///< what SensorReadings::imu holds
 };
 
 /// What a robot's sensors read at one control tick.
 struct SensorReadings {
   Wrench right, left;                            ///< ankle F/T wrenches at the sensor frames, world axes
-  Eigen::Vector3d imu = Eigen::Vector3d::Zero(); ///< base linear acceleration, gravity removed, m/s^2
+  /// base linear acceleration, gravity removed, m/s^2 (with ComAcceleration::Kinematic:
+  /// the COG's from the IMU and the kinematics), the acceleration of (24)
+  Eigen::Vector3d imu = Eigen::Vector3d::Zero();
   /// The robot's own COG estimate (on a robot: kinematics and base estimation), per axis.
   std::array<double, 2> com{}, com_velocity{};
 };

@@ -23,6 +23,7 @@ io::Json sensors_json(const SensorSetup& s) {
   return {{"force", noise_json(s.force, "n")},
           {"torque", noise_json(s.torque, "nm")},
           {"imu", noise_json(s.imu, "mps2")},
+          {"com_acceleration", to_string(s.com_acceleration)},
           {"seed", s.seed}};
 }
 
