@@ -304,3 +304,32 @@ TEST(LogCli, ReadmeSectionRunsAsPrinted) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "out/pushes.csv"));
 }
+
+// On the multibody plant's logs (README "gait-log"): with the COG's acceleration from the
+// kinematics in (24) (gait-sim --com-acceleration kinematic), no push is found in a walk
+// without one, and a 15 N s forward push 0.3 into the single support of step 3 is found at
+// its onset, impulse and direction (the first detection; the robot falls 0.4 s later and
+// its fall makes small events of its own).
+TEST(LogCli, MultibodyLogsWithTheKinematicAcceleration) {
+  test::TempDir dir;
+  test::write_file(dir / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.3},"duration":0.1,)"
+                                      R"("profile":"rectangle","magnitude":150,"direction_deg":0,"height":0.81})");
+  const std::string mb = "--plant mujoco --model " + data("robots/hrp2class.xml") + " --com-acceleration kinematic";
+  run_sim(dir, "quiet.csv", "", mb);
+  run_sim(dir, "pushed.csv", "push.json", mb);
+  const auto quiet = gait_log(dir, "pushes quiet.csv --csv");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.out, log::pushes_csv_header() + "\n") << "no push in a walk without one";
+  const auto pushed = gait_log(dir, "pushes pushed.csv --csv");
+  ASSERT_EQ(pushed.exit_code, 0) << pushed.err;
+  std::istringstream in(pushed.out);
+  std::string line;
+  std::getline(in, line);
+  ASSERT_TRUE(std::getline(in, line)) << pushed.out;
+  const std::vector<std::string> f = split(line);
+  const double onset = 2.7 + 0.3 * 0.7;  // step 3's single support starts at 2.7 s
+  EXPECT_NEAR(std::stod(f[2]), onset, 0.02) << line;
+  EXPECT_NEAR(std::stod(f[5]), 15.0, 1.5) << line;  // impulse_ns within 10 %
+  EXPECT_LT(angle_diff(std::stod(f[9]), 0.0), 5.0) << line;
+  EXPECT_EQ(f[13], "3") << line;  // step
+}
