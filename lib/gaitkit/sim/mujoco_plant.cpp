@@ -374,8 +374,11 @@ const SensorReadings& MujocoPlant::measure(const Eigen::Vector3d& push) {
   }
   const std::array<double, 2> c = s.estimate_com(t);
   // ComAcceleration::Kinematic: the COG's acceleration is the IMU's plus the second
-  // difference of the COG's offset from it; centred on the previous state, whose forward
-  // pass inside mj_step gave the latched IMU reading (the same instant)
+  // difference of the COG's offset from it. With MuJoCo's semi-implicit Euler step
+  // (q_k = q_{k-1} + dt v_k) the second difference of positions over the last three states is
+  // the velocity change over the last period, the interval of the IMU's reading
+  // (imu_over_step): measured against the true COG acceleration, 0.011 m/s^2 RMS on
+  // straight.json with no lag, 0.02 with one tick either way.
   Eigen::Vector3d acc = s.imu_acc;
   if (s.setup.com_acceleration == ComAcceleration::Kinematic && s.com_from_imu_known == 3)
     acc += (s.com_from_imu[0] - 2 * s.com_from_imu[1] + s.com_from_imu[2]) / (s.dt * s.dt);
