@@ -55,5 +55,7 @@ if(GAITKIT_PYTHON3)
   add_test(NAME fit_study_quick
     COMMAND ${GAITKIT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fit-study --quick --build ${PROJECT_BINARY_DIR}
             -o ${PROJECT_BINARY_DIR}/fit-study-quick)
-  set_tests_properties(fit_study_quick PROPERTIES TIMEOUT 600)
+  # the longest test (52 s under ASan on 2 cores): scheduled first, so that it does not run
+  # alone at the end of a fresh build's suite (no CTestCostData yet)
+  set_tests_properties(fit_study_quick PROPERTIES TIMEOUT 600 COST 1000)
 endif()
