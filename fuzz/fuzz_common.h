@@ -12,6 +12,8 @@
 #include <string_view>
 
 #include "gaitkit/io/error.h"
+#include "gaitkit/io/json.h"
+#include "gaitkit/plan/footsteps.h"
 
 namespace gaitkit::fuzz {
 
@@ -47,6 +49,24 @@ inline std::string_view split_at_nul(std::string_view in, std::string_view* rest
   }
   *rest = in.substr(nul + 1);
   return in.substr(0, nul);
+}
+
+/// The small rest walk of the harnesses that need a fixed walk (gravity 9.81, COG height
+/// 0.8; two steps in place, two forward, one closing step), with `timing` the text of its
+/// "timing" object (single_support, double_support, rest_start, rest_end).
+inline plan::Footsteps small_rest_walk(std::string_view timing) {
+  const std::string text = R"({
+  "schema": "gaitkit.footsteps/1", "gravity": 9.81, "com_height": 0.8,
+  "timing": )" + std::string(timing) + R"(,
+  "start": {"phase": "rest"},
+  "steps": [
+    {"side": "left", "position": [0.0, 0.09, 0.0]},
+    {"side": "right", "position": [0.0, -0.09, 0.0]},
+    {"side": "left", "position": [0.2, 0.09, 0.0]},
+    {"side": "right", "position": [0.4, -0.09, 0.0]},
+    {"side": "left", "position": [0.4, 0.09, 0.0]}
+  ]})";
+  return plan::footsteps_from_document(io::parse_document(text, "walk.json", "footsteps"));
 }
 
 }  // namespace gaitkit::fuzz

@@ -16,23 +16,12 @@
 
 namespace {
 
-constexpr const char* kWalk = R"({
-  "schema": "gaitkit.footsteps/1", "gravity": 9.81, "com_height": 0.8,
-  "timing": {"single_support": 0.1, "double_support": 0.02, "rest_start": 0.04, "rest_end": 0.04},
-  "start": {"phase": "rest"},
-  "steps": [
-    {"side": "left", "position": [0.0, 0.09, 0.0]},
-    {"side": "right", "position": [0.0, -0.09, 0.0]},
-    {"side": "left", "position": [0.2, 0.09, 0.0]},
-    {"side": "right", "position": [0.4, -0.09, 0.0]},
-    {"side": "left", "position": [0.4, 0.09, 0.0]}
-  ]})";
 constexpr const char* kRobot =
     R"({"schema":"gaitkit.robot/1","mass":58,"com_height":0.8,"sole":{"length":0.24,"width":0.14}})";
 
 const gaitkit::plan::Footsteps& fixed_walk() {
-  static const gaitkit::plan::Footsteps w =
-      gaitkit::plan::footsteps_from_document(gaitkit::io::parse_document(kWalk, "walk.json", "footsteps"));
+  static const gaitkit::plan::Footsteps w = gaitkit::fuzz::small_rest_walk(
+      R"({"single_support": 0.1, "double_support": 0.02, "rest_start": 0.04, "rest_end": 0.04})");
   return w;
 }
 const gaitkit::robot::Robot& fixed_robot() {

@@ -25,21 +25,9 @@
 
 namespace {
 
-constexpr const char* kWalk = R"({
-  "schema": "gaitkit.footsteps/1", "gravity": 9.81, "com_height": 0.8,
-  "timing": {"single_support": 0.7, "double_support": 0.1, "rest_start": 1.0, "rest_end": 1.0},
-  "start": {"phase": "rest"},
-  "steps": [
-    {"side": "left", "position": [0.0, 0.09, 0.0]},
-    {"side": "right", "position": [0.0, -0.09, 0.0]},
-    {"side": "left", "position": [0.2, 0.09, 0.0]},
-    {"side": "right", "position": [0.4, -0.09, 0.0]},
-    {"side": "left", "position": [0.4, 0.09, 0.0]}
-  ]})";
-
 const gaitkit::plan::Plan& walk_plan() {
-  static const gaitkit::plan::Plan plan = gaitkit::plan::plan_analytic(
-      gaitkit::plan::footsteps_from_document(gaitkit::io::parse_document(kWalk, "walk.json", "footsteps")));
+  static const gaitkit::plan::Plan plan = gaitkit::plan::plan_analytic(gaitkit::fuzz::small_rest_walk(
+      R"({"single_support": 0.7, "double_support": 0.1, "rest_start": 1.0, "rest_end": 1.0})"));
   return plan;
 }
 
