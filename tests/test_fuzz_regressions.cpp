@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "../fuzz/fuzz_common.h"
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
 #include "gaitkit/plan/footsteps.h"
@@ -66,15 +67,10 @@ std::string plan_document(const std::string& step) {
     "terminal": {"x": [0, 0], "y": [0, 0]}})";
 }
 
-// fuzz_push's fixed walk, for sim_push_from_document's {"step": k} onsets.
+// fuzz_push's fixed walk (fuzz/fuzz_common.h), for sim_push_from_document's {"step": k} onsets.
 plan::Plan small_rest_walk() {
-  return plan::plan_analytic(plan::footsteps_from_document(io::parse_document(R"({
-    "schema": "gaitkit.footsteps/1", "gravity": 9.81, "com_height": 0.8,
-    "timing": {"single_support": 0.7, "double_support": 0.1, "rest_start": 1.0, "rest_end": 1.0},
-    "start": {"phase": "rest"},
-    "steps": [{"position": [0.0, 0.09, 0.0]}, {"position": [0.0, -0.09, 0.0]}, {"position": [0.2, 0.09, 0.0]},
-              {"position": [0.4, -0.09, 0.0]}, {"position": [0.4, 0.09, 0.0]}]})",
-                                                                             "walk.json", "footsteps")));
+  return plan::plan_analytic(
+      fuzz::small_rest_walk(R"({"single_support": 0.7, "double_support": 0.1, "rest_start": 1.0, "rest_end": 1.0})"));
 }
 
 }  // namespace
