@@ -70,7 +70,9 @@ MjModelPtr compile_mujoco_text(const std::string& text, const std::string& path)
   // The text is handed to MuJoCo through its virtual file system under the file's base
   // name (MuJoCo looks files up there without their directory), so that no temporary file
   // is written and relative asset paths still resolve from the file's directory.
-  auto vfs = std::make_unique<mjVFS>();
+  // mjVFS is a 2 MB table (mjMAXVFS names): one per thread, kept, because allocating and
+  // zeroing a fresh one cost more than compiling a small model (33 ms a call under ASan).
+  thread_local const std::unique_ptr<mjVFS> vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const std::string name = base_name(path).empty() ? "model.xml" : base_name(path);
   if (name.size() >= mjMAXVFSNAME) throw InputError(path + ": MuJoCo: file name too long");
