@@ -14,6 +14,7 @@
 #include "gaitkit/robot/describe.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/robot/urdf.h"
+#include "gaitkit/sim/mujoco_model.h"
 #include "gaitkit/sim/push_profile.h"
 
 using namespace gaitkit;
@@ -193,4 +194,20 @@ TEST(FuzzRegression, RobotComHeightTooSmallForOmega) {
   const robot::Robot r = read("1e-300");  // small, but omega is finite: accepted, and reads back
   const std::string written = robot::robot_to_json(r).dump();
   EXPECT_EQ(robot::robot_from_document(io::parse_document(written, "written.json", "robot")).omega, r.omega);
+}
+
+// fuzz_mjcf (out of memory, malloc(2275300992) inside mj_loadXML): <size njmax="7506"> in
+// a robot model. Without nstack MuJoCo 2.2 sizes mjData's stack to 5 njmax^2 + 40 numbers
+// and allocates one while it compiles. compile_mujoco_text and load_mujoco_model refuse
+// <size> beyond gaitkit's bounds (njmax and nconmax 2000, nstack and nuserdata 25e6).
+TEST(FuzzRegression, MjcfSizeBeyondBounds) {
+  const auto compile = [](const std::string& size) {
+    const std::string mjcf = "<mujoco><size " + size + R"(/><worldbody>
+      <geom name="floor" type="plane" size="1 1 1"/></worldbody></mujoco>)";
+    return sim::compile_mujoco_text(sim::with_terrain(mjcf, "fuzz.xml", {}), "fuzz.xml");
+  };
+  expect_input_error([&] { compile(R"(njmax="7506" nconmax="200")"); },
+                     "fuzz.xml: <size njmax=\"7506\">: more than gaitkit's bound 2000");
+  expect_input_error([&] { compile(R"(nstack="300000000")"); }, "<size nstack=\"300000000\">");
+  EXPECT_NE(compile(R"(njmax="1000" nconmax="200")"), nullptr);  // gait-robot describe --mjcf's sizes
 }

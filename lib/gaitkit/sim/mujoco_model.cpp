@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
@@ -55,6 +57,39 @@ SensorSlot require_sensor(const mjModel* m, const std::string& name, int dim, co
   return s;
 }
 
+// TinyXML 2.6.2 reads past the terminating NUL when the text ends inside a multi-byte UTF-8
+// sequence (see parse_urdf): four more NULs keep it inside; the text it parses is unchanged.
+void parse_xml(TiXmlDocument& doc, const std::string& text) {
+  std::string padded(text);
+  padded.append(4, '\0');
+  doc.Parse(padded.c_str());
+}
+
+// MuJoCo allocates mjData while it compiles (and again for each mj_makeData) with an arena
+// that grows with <size>: without nstack, about 5 njmax^2 numbers (njmax 7506 in a 24 kB
+// file: a 2.3 GB allocation). Refused above these bounds (one mjData under about 200 MB;
+// gait-robot describe --mjcf writes njmax 1000, nconmax 200). Text that is not XML is left
+// to MuJoCo's words.
+void check_mujoco_sizes(const std::string& text, const std::string& path) {
+  struct Bound {
+    const char* attribute;
+    double max;
+  };
+  static constexpr Bound kBounds[] = {{"njmax", 2000}, {"nconmax", 2000}, {"nstack", 25e6}, {"nuserdata", 25e6}};
+  TiXmlDocument doc;
+  parse_xml(doc, text);
+  const TiXmlElement* root = doc.Error() ? nullptr : doc.RootElement();
+  for (const TiXmlElement* size = root ? root->FirstChildElement("size") : nullptr; size;
+       size = size->NextSiblingElement("size"))
+    for (const Bound& b : kBounds) {
+      double v = 0;
+      if (size->QueryDoubleAttribute(b.attribute, &v) == TIXML_SUCCESS && v > b.max)
+        throw InputError(path + ": <size " + b.attribute + "=\"" + size->Attribute(b.attribute) +
+                         "\">: more than gaitkit's bound " + format_number(b.max) +
+                         " (MuJoCo's mjData would grow with it)");
+    }
+}
+
 Eigen::Vector3d vec3(const mjtNum* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 Eigen::Matrix3d mat3(const mjtNum* p) {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p);
@@ -74,6 +109,7 @@ MjModelPtr compile_mujoco_text(const std::string& text, const std::string& path)
   // zeroing a fresh one cost more than compiling a small model (33 ms a call under ASan).
   thread_local const std::unique_ptr<mjVFS> vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
+  check_mujoco_sizes(text, path);
   const std::string name = base_name(path).empty() ? "model.xml" : base_name(path);
   if (name.size() >= mjMAXVFSNAME) throw InputError(path + ": MuJoCo: file name too long");
   if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(text.size())) != 0)
@@ -150,7 +186,7 @@ void reset_to_init(const mjModel* m, mjData* d, const MujocoIndex& index) {
 
 std::string with_terrain(const std::string& mjcf, const std::string& path, const std::vector<TerrainBox>& terrain) {
   TiXmlDocument doc;
-  doc.Parse(mjcf.c_str());
+  parse_xml(doc, mjcf);
   if (doc.Error()) throw InputError(path + ": " + doc.ErrorDesc());
   TiXmlElement* root = doc.RootElement();
   TiXmlElement* world = root ? root->FirstChildElement("worldbody") : nullptr;
@@ -178,6 +214,11 @@ std::string with_terrain(const std::string& mjcf, const std::string& path, const
 MujocoModel load_mujoco_model(const std::string& path, const std::vector<TerrainBox>& terrain) {
   MujocoModel out;
   out.source = path;
+  if (std::ifstream in(path, std::ios::binary); in) {  // a file that does not read: MuJoCo's words below
+    std::ostringstream text;
+    text << in.rdbuf();
+    check_mujoco_sizes(text.str(), path);
+  }
   char error[1024] = "";
   mjModel* plain = mj_loadXML(path.c_str(), nullptr, error, sizeof error);  // MuJoCo's words for a bad file
   if (!plain) throw InputError(path + ": MuJoCo: " + one_line(error));
