@@ -15,6 +15,7 @@
 #include "gaitkit/react/timing_flags.h"
 #include "gaitkit/react/replan.h"
 #include "gaitkit/robot/robot_json.h"
+#include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/feasibility.h"
 #include "gaitkit/sim/timed_step.h"
 
@@ -162,7 +163,7 @@ int main(int argc, char** argv) {
       } else {
         throw InputError(io::source_name(push_file) + ": /: no \"support\" and no --robot: the support bounds are needed by (28)");
       }
-      ropt.locked = sim::locked_steps(current, steps.steps.size(), at, lock);
+      ropt.locked = sim::locked_steps(sim::landing_times(current, steps.steps.size()), at, lock);
       const sim::StepTimingContext ctx{dt, lock, window, sim::single_support_durations(current, steps.steps.size()), limits};
       const react::PushReaction r = io::for_flag("--at", [&] {  // --weights: the window's free steps
         return io::for_flag<react::WeightsError>("--weights", [&] {

@@ -243,9 +243,7 @@ void ClosedLoop::react(Plant& plant, double t) {
       plan_.segments()[now_.ideal.segment].spec.phase == plan::Phase::Rest ||
       t - last_replan_ < cfg_.replan_period - 1e-12)
     return;
-  reaction_.locked.clear();
-  for (std::size_t s = 0; s < walk_.steps.size(); ++s)
-    if (land_[s] - t < cfg_.lock) reaction_.locked.push_back(int(s));
+  reaction_.locked = locked_steps(land_, t, cfg_.lock);
   std::array<Eigen::Vector2d, 2> shift;
   for (int a = 0; a < 2; ++a) {
     const double alpha = now_.sel[a].alpha;

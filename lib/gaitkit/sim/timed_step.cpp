@@ -35,11 +35,10 @@ std::vector<double> single_support_durations(const plan::Plan& plan, std::size_t
   return d;
 }
 
-std::vector<int> locked_steps(const plan::Plan& plan, std::size_t n_steps, double t, double lock) {
-  const std::vector<double> land = landing_times(plan, n_steps);
+std::vector<int> locked_steps(const std::vector<double>& landing, double t, double lock) {
   std::vector<int> locked;
-  for (std::size_t s = 0; s < n_steps; ++s)
-    if (land[s] - t < lock) locked.push_back(int(s));
+  for (std::size_t s = 0; s < landing.size(); ++s)
+    if (landing[s] - t < lock) locked.push_back(int(s));
   return locked;
 }
 
@@ -80,7 +79,7 @@ std::optional<TimedStep> adapt_step_timing(const plan::Footsteps& walk0, const p
   const auto plan_from_ideal = [&] { plan = react::splice(plan0, t, react::replan_from(walk, walk0, plan0, t, ideal)); };
   if (!attempt(plan_from_ideal)) return out;
   react::PushReactionOptions opt = reaction;
-  opt.locked = locked_steps(plan, walk.steps.size(), t, ctx.lock);
+  opt.locked = locked_steps(landing_times(plan, walk.steps.size()), t, ctx.lock);
   react::PlacementOptions unbounded = reaction.placement;
   unbounded.max_deviation.reset();
   unbounded.use_document_bounds = false;

@@ -54,7 +54,8 @@ react::PushReaction react_to_push_timed(const plan::Footsteps& walk, const plan:
                                         const react::EstimatedPush& push, const react::PushReactionOptions& opt,
                                         const StepTimingContext& ctx);
 
-/// The steps of `walk` whose landing in `plan` is less than `lock` after t.
-std::vector<int> locked_steps(const plan::Plan& plan, std::size_t n_steps, double t, double lock);
+/// The steps whose landing time (sim::landing_times) is less than `lock` after t: the swing
+/// foot lock, one rule for the controller and the timing strategy.
+std::vector<int> locked_steps(const std::vector<double>& landing, double t, double lock);
 
 }  // namespace gaitkit::sim
