@@ -18,47 +18,43 @@ namespace {
 
 std::string model_path() { return (test::source_dir() / "data/robots/hrp2class.xml").string(); }
 
-// Holds the plan's initial ZMP for `seconds` (the walk's first rest segment is longer) and
-// returns the largest deviation of the true COG from where it started.
+// Stands `seconds` on the walk's initial feet in the closed loop (feedback strategy: the
+// plant realises the ZMP command, and without the controller's feedback the robot is the
+// unstable pendulum it models) and returns the largest deviation of the true COG from the
+// plan, with the sensors' consistency.
 struct Standing {
   double drift = 0, force_error = 0, estimate_error = 0, fext = 0;
 };
 Standing stand(double seconds) {
   const robot::Robot robot = test::default_robot();
-  const plan::Footsteps walk = test::walk(4);
-  plan::Footsteps still = walk;
+  plan::Footsteps still = test::walk(4);
   still.timing.rest_start = seconds + 1.0;  // no step within the test
-  const plan::Plan plan = plan::plan_analytic(still);
-  sim::MujocoPlant plant(robot, model_path(), still, 0.001, {});
-  plant.reset(still, plan);
+  sim::SimConfig cfg;
+  cfg.strategy = sim::Strategy::Feedback;
+  sim::ClosedLoop loop(still, robot, cfg);
+  sim::MujocoPlant plant(robot, model_path(), still, cfg.dt, cfg.sensors);
   Standing s;
-  const plan::PlanState p0 = plan.at(0);
-  std::array<double, 2> x0{};
-  for (int k = 0; k < int(seconds * 1000); ++k) {
-    const sim::SensorReadings& r = plant.measure(Eigen::Vector3d::Zero());
-    if (k == 0) x0 = plant.truth().x;
-    const Eigen::Vector3d f = control::external_force(robot.mass, r.imu, still.gravity, r.right.force, r.left.force);
-    if (k >= 500) {  // after the first 0.5 s of settling on the contacts
-      s.fext = std::max(s.fext, f.head<2>().norm());
-      s.force_error = std::max(s.force_error, std::abs(r.right.force.z() + r.left.force.z() - robot.mass * 9.81) / (robot.mass * 9.81));
+  sim::RunOptions ro;
+  ro.tick_limit = std::size_t(std::llround(seconds / cfg.dt));
+  const sim::SimResult r = loop.run(plant, std::nullopt, [&](const sim::Tick& t) {
+    if (t.t >= 0.5) {  // after the first 0.5 s of settling on the contacts
+      s.fext = std::max(s.fext, t.fext_raw.head<2>().norm());
+      s.force_error = std::max(s.force_error, std::abs(t.right.force.z() + t.left.force.z() - robot.mass * 9.81) / (robot.mass * 9.81));
     }
     for (int a = 0; a < 2; ++a) {
-      s.drift = std::max(s.drift, std::abs(plant.truth().x[a] - x0[a]));
-      s.estimate_error = std::max(s.estimate_error, std::abs(r.com[a] - plant.truth().x[a]));
+      s.drift = std::max(s.drift, std::abs(t.x[a] - t.ideal_x[a]));
+      s.estimate_error = std::max(s.estimate_error, std::abs(t.ideal_x[a] + t.x_dis[a] - t.x[a]));
     }
-    sim::ZmpCommand cmd;
-    cmd.p = {p0.axis[0].p, p0.axis[1].p};
-    cmd.held = true;
-    plant.advance(cmd, Eigen::Vector3d::Zero());
-    EXPECT_FALSE(plant.fallen()) << "t = " << k * 0.001;
-  }
+  }, ro);
+  EXPECT_FALSE(r.fall_time.has_value()) << r.fall_reason;
+  EXPECT_EQ(r.ticks, ro.tick_limit);
   return s;
 }
 
 }  // namespace
 
-// Standing 3 s on the walk's initial feet with the ZMP command held: the COG stays within
-// 5 mm, the F/T sensors carry the weight (the soles are massless below them) within 2 %
+// Standing 3 s on the walk's initial feet in the closed loop: the true COG stays within
+// 5 mm of the plan (README: 10 s with gait-sim), the F/T sensors carry the weight (the soles are massless below them) within 2 %
 // after 0.5 s of settling, the horizontal F_ext (24) stays small, and the COG estimate
 // from the encoders and the IMU is the true COG within 1 mm.
 TEST(MujocoPlant, StandsWithConsistentSensors) {
@@ -89,8 +85,8 @@ TEST(MujocoPlant, WalksDeterministically) {
   std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
               int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
   EXPECT_TRUE(r1.recovered) << r1.fall_reason << " at " << r1.fall_time.value_or(-1);
-  EXPECT_LT(r1.com_tracking_rms, 0.01);  // 0.71 cm measured (IMU over the step, mujoco_plant.cpp)
-  EXPECT_LT(r1.com_tracking_max, 0.02);
+  EXPECT_LT(r1.com_tracking_rms, 0.006);  // 0.28 cm measured (README: multibody status; the target is 1 cm)
+  EXPECT_LT(r1.com_tracking_max, 0.012);  // 0.60 cm measured (target 3 cm)
   EXPECT_GT(r1.zmp_inside_support_fraction, 0.98);
 }
 
@@ -164,6 +160,48 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
     EXPECT_NE(r.err.find(c.start), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
+}
+
+// The paper's split on the multibody robot (combined strategy, the 6-step walk, forward
+// pushes 0.81 m high): a push the selector (28) keeps inside the support (8 N s as 40 N for
+// 0.2 s, the middle of the single support of step 2) is suppressed by the feedback alone:
+// recovered, no re-plan, no step moved. A large early one (30 N s as 300 N for 0.1 s, 0.1 s
+// into the same single support; feedback alone falls there) is recovered with a reactive
+// step: the next free step lands further forward. The estimator takes the kinematic COG
+// acceleration (the chest IMU's reads the gait as force, see above).
+sim::SimResult push_run(double impulse, double into_ss, double duration, sim::Strategy strategy) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  sim::SimConfig cfg;
+  cfg.strategy = strategy;
+  cfg.sensors.com_acceleration = sim::ComAcceleration::Kinematic;
+  sim::ClosedLoop loop(walk, robot, cfg);
+  sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
+  const double onset = test::ss_start(walk, 2) + into_ss;
+  const sim::SimResult r =
+      loop.run(plant, sim::SimPush::with_impulse(impulse, onset, duration, 0.0, sim::Profile::Rectangle));
+  std::printf("[ measured ] %.0f N s at %.2f s into SS 2 (%s): recovered %d (%s), re-plans %d, COG tracking RMS %.4f m\n",
+              impulse, into_ss, sim::to_string(strategy), int(r.recovered), r.fall_reason.c_str(), r.replans,
+              r.com_tracking_rms);
+  return r;
+}
+
+TEST(MujocoPlant, SmallPushIsSuppressedByTheFeedbackAlone) {
+  const sim::SimResult r = push_run(8.0, 0.25, 0.2, sim::Strategy::Combined);
+  EXPECT_TRUE(r.recovered) << r.fall_reason;
+  EXPECT_EQ(r.replans, 0);
+  EXPECT_TRUE(r.modified_steps.empty());
+}
+
+TEST(MujocoPlant, LargeEarlyPushChangesAStep) {
+  const sim::SimResult r = push_run(30.0, 0.1, 0.1, sim::Strategy::Combined);
+  EXPECT_TRUE(r.recovered) << r.fall_reason << " at " << r.fall_time.value_or(-1);
+  ASSERT_GT(r.replans, 0);
+  ASSERT_FALSE(r.modified_steps.empty());
+  EXPECT_EQ(r.modified_steps.front().index, 3) << "the step the swing foot is moving to";
+  EXPECT_GT(r.modified_steps.front().delta.x(), 0.02) << "m: forward, with the push";
+  const sim::SimResult fb = push_run(30.0, 0.1, 0.1, sim::Strategy::Feedback);
+  EXPECT_FALSE(fb.recovered) << "the feedback alone cannot hold this push (else the test shows nothing)";
 }
 
 // A sweep finishes copies of one undisturbed start (Plant::clone, ClosedLoop::rebind): on the

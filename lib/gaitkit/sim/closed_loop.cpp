@@ -295,6 +295,7 @@ void ClosedLoop::feedback() {
 void ClosedLoop::actuate(Plant& plant, double t, const Eigen::Vector3d& push) {
   ZmpCommand cmd;
   cmd.p = now_.p_cmd;
+  cmd.p_F = {now_.p_F(0), now_.p_F(1)};
   cmd.held = !(t < plan_.t_end());
   if (!cmd.held) {
     const plan::Segment& seg = plan_.segments()[plan_.segment_at(std::min(t + 0.5 * cfg_.dt, plan_.t_end()))];

@@ -9,6 +9,7 @@
 
 #include "gaitkit/io/error.h"
 #include "gaitkit/sim/contact.h"
+#include "gaitkit/sim/support.h"
 
 namespace gaitkit::sim {
 
@@ -401,9 +402,25 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   const plan::Segment& seg = s.segment_at(t);
   const double w = seg.spec.omega;
   if (s.step.omega() != w) s.step = lipm::ExactStep(w, s.dt);
+  // the ZMP the robot can realise: the command saturated to the support polygon of the feet
+  // the walk has on the ground (as the LIPM plant realises it); a reference decelerated by a
+  // ZMP beyond the toe would build a lag the COG tracking then pulls in with the foot tipping
+  const std::size_t si = s.plan->segment_at(std::min(t, s.plan->t_end()));
+  const Polygon support = support_polygon(s.robot, *s.walk, feet_in_contact(s.plan->segments()[si], si, s.walk->steps.size()));
+  const Eigen::Vector2d p_sat = support.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
+  // the reference anchored on the robot's estimated state with the time constant
+  // reference_anchor / omega (see MujocoPlantOptions)
+  if (s.opt.reference_anchor > 0) {
+    const double beta = std::min(1.0, s.dt * w / s.opt.reference_anchor);
+    for (int a = 0; a < 2; ++a) {
+      s.xr[a] += beta * (readings_.com[a] - s.xr[a]);
+      s.vr[a] += beta * (readings_.com_velocity[a] - s.vr[a]);
+    }
+  }
   for (int a = 0; a < 2; ++a) {
     lipm::Poly zp;
-    if (cmd.held) zp.c[0] = cmd.p[a]; else zp = cmd.over_period[a];
+    if (!cmd.held && std::abs(p_sat(a) - cmd.p[a]) <= 1e-12) zp = cmd.over_period[a]; else zp.c[0] = p_sat(a);
+    zp.c[0] += cmd.p_F[a];  // the estimated push moves the reference with it
     const lipm::AxisState e = s.step(zp, s.xr[a], s.vr[a]);
     s.xr[a] = e.x, s.vr[a] = e.v;
   }

@@ -4,9 +4,27 @@
 // command and walk.
 //
 // How the robot realises the command (each control period):
-//   reference COG  the LIPM driven by the commanded ZMP (the model ZMP): x_r'' = w^2 (x_r - p_cmd),
-//                  integrated exactly over the period (13) from its own state; its height is the
-//                  walk's COG height (com_z of the plan) at t;
+//   reference COG  the LIPM driven by the commanded ZMP (the model ZMP) the robot can realise,
+//                  x_r'' = w^2 (x_r - (p_sat + p_F)): p_sat the command saturated to the support
+//                  polygon of the feet the walk has on the ground, p_F the controller's ZMP
+//                  equivalent of the estimated push (26)-(27) (ZmpCommand::p_F), integrated
+//                  exactly over the period (13); before each period the reference state is
+//                  drawn to the robot's estimated COG state with the time constant
+//                  reference_anchor / w (default 1/w). Why each, as measured on straight.json
+//                  (combined, --com-acceleration kinematic): without p_F the reference is
+//                  pushed against the push (the command moves the ZMP towards it) and a 10 N s
+//                  push made the robot fall; without p_sat a command beyond the toe decelerates
+//                  the reference by more than the foot can, and the COG tracking pulls the
+//                  lag in with the foot on its edge; without the anchor the reference is an
+//                  unstable LIPM integrated open loop beside the robot (the controller closes
+//                  its loop on the robot's estimate, not on the reference): the two part by
+//                  e^(w t) whenever the robot does not realise the command (a push, the sole's
+//                  edge), and the COG tracking then fights the gap with the ZMP on the sole's
+//                  edges. With the anchor at 1/w the error between reference and robot has the
+//                  poles -1/tau +- w = {0, -2w}: its divergent component is held, not grown,
+//                  the convergent one decays at 2w. Tracking (estimated COG vs plan, no push)
+//                  1.34 -> 0.31 cm RMS; pushes recovered with feedback alone 10 -> 20 N s.
+//                  Its height is the walk's COG height (com_z of the plan) at t;
 //   feet           a foot in contact stays where the walk put it; a swinging foot moves from where
 //                  it lifted off to its step's position over the single support (horizontal:
 //                  a smooth cycloid-like blend, vertical: a sine arch of `swing_height`),
@@ -45,6 +63,7 @@ struct MujocoPlantOptions {
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
   double servo_kd = 0;         ///< N m s/rad, extra D on the velocity error (explicit; the model's kv is implicit)
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
+  double reference_anchor = 1.0;  ///< the reference COG state drawn to the estimate with time constant reference_anchor / omega (0: not anchored)
 };
 
 class MujocoPlant final : public Plant {

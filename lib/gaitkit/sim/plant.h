@@ -38,6 +38,12 @@ struct ZmpCommand {
   std::array<double, 2> p{};
   std::array<lipm::Poly, 2> over_period;
   bool held = false;
+  /// The controller's ZMP equivalent of the estimated external force, p_F of (26)-(27)
+  /// (ERRATA E11): the LIPM it assumes is x'' = w^2 (x - (p + p_F)). A plant that tracks a
+  /// reference COG (the multibody robot) drives it with p + p_F, so that the reference moves
+  /// with the push the controller sees instead of against it; the LIPM plant integrates the
+  /// true force and ignores it.
+  std::array<double, 2> p_F{};
 };
 
 class Plant {
