@@ -77,6 +77,7 @@ struct MujocoPlant::Impl {
   std::vector<Servo> servo;         ///< every actuator
   // the reference COG (the LIPM under the commanded ZMP)
   std::array<double, 2> xr{}, vr{};
+  double zf = 0, vz = 0;  ///< the realised COG height and its rate (com_height_step)
   lipm::ExactStep step;
   // swing state per side
   struct Swing {
@@ -164,6 +165,21 @@ struct MujocoPlant::Impl {
     return plan->segments()[plan->segment_at(std::min(t, plan->t_end()))];
   }
 
+  // The COG height the robot realises: the plan's com_z (linear within each segment, plan.h)
+  // through a critically damped second-order filter of bandwidth height_bandwidth. The plan's
+  // ramp is a vertical velocity step at each segment boundary (stairs.json: 0.1 m over a
+  // 0.2 s double support, 0.5 m/s); servoed on it, or on a blend within the segment (a peak
+  // deceleration 2 pi dz / T^2 = 16 m/s^2 > g), the robot hopped off the stair, both soles
+  // unloaded. Filtered at 10 rad/s the vertical acceleration of that ramp peaks at
+  // 0.5 x 10 / e = 1.8 m/s^2; the height lags the plan by 2/bandwidth x the ramp's slope and
+  // catches up within ~0.5 s after it.
+  double com_height_step(double t) {
+    const double z = plan->at(std::min(t, plan->t_end())).com_z, wz = opt.height_bandwidth;
+    vz += dt * (wz * wz * (z - zf) - 2 * wz * vz);
+    zf += dt * vz;
+    return zf;
+  }
+
   // Foot targets (position of the foot origin, yaw) at time t.
   void foot_targets(double t, std::array<Eigen::Vector3d, 2>& pos, std::array<double, 2>& yaw) {
     const std::size_t si = plan->segment_at(std::min(t, plan->t_end()));
@@ -195,7 +211,11 @@ struct MujocoPlant::Impl {
         const double u = std::clamp((t - s.t0) / std::max(t_land - s.t0, 1e-9), 0.0, 1.0);
         const double h = blend(u);
         s.cmd = s.from + h * (goal.position - s.from);
-        s.cmd.z() += opt.swing_height * 0.5 * (1 - std::cos(2 * kPi * u));
+        // the arch clears the higher of the two levels by swing_height: a sole moving up a
+        // 10 cm stair on an arch of 5 cm over the straight line met the stair's edge with its
+        // toe (stairs.json fell at the first stair)
+        const double arch = opt.swing_height + std::abs(goal.position.z() - s.from.z());
+        s.cmd.z() += arch * 0.5 * (1 - std::cos(2 * kPi * u));
         s.cmd_yaw = s.from_yaw + h * (goal.yaw - s.from_yaw);
       }
       s.restart = false;
@@ -341,6 +361,7 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.imu_over_step(true);
   s.other_contacts = 0;
   for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
+  s.zf = p0.com_z, s.vz = 0;
   s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
   s.anchor = 0;  // the right foot, where the walk puts it
   s.anchor_pos = foot[0];
@@ -425,13 +446,12 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
     s.xr[a] = e.x, s.vr[a] = e.v;
   }
   const double t1 = t + s.dt;
-  const plan::PlanState ideal = s.plan->at(std::min(t1, s.plan->t_end()));
   std::array<Eigen::Vector3d, 2> foot;
   std::array<double, 2> yaw{};
   s.foot_targets(t1, foot, yaw);
   // COG tracking: the IK target leads the reference by the gain times the robot's lag behind
   // it (the position actuators' stiffness leaves a steady error under load)
-  Eigen::Vector3d com_target(s.xr[0], s.xr[1], ideal.com_z);
+  Eigen::Vector3d com_target(s.xr[0], s.xr[1], s.com_height_step(t1));
   for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
   s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations);
   s.command_joints(true);

@@ -24,7 +24,8 @@
 //                  poles -1/tau +- w = {0, -2w}: its divergent component is held, not grown,
 //                  the convergent one decays at 2w. Tracking (estimated COG vs plan, no push)
 //                  1.34 -> 0.31 cm RMS; pushes recovered with feedback alone 10 -> 20 N s.
-//                  Its height is the walk's COG height (com_z of the plan) at t;
+//                  Its height is the walk's COG height (com_z of the plan) through a critically
+//                  damped filter of `height_bandwidth` (the plan's ramp is a velocity step);
 //   feet           a foot in contact stays where the walk put it; a swinging foot moves from where
 //                  it lifted off to its step's position over the single support (horizontal:
 //                  a smooth cycloid-like blend, vertical: a sine arch of `swing_height`),
@@ -63,6 +64,7 @@ struct MujocoPlantOptions {
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
   double servo_kd = 0;         ///< N m s/rad, extra D on the velocity error (explicit; the model's kv is implicit)
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
+  double height_bandwidth = 10.0;  ///< rad/s, of the filter the plan's COG height is realised through
   double reference_anchor = 1.0;  ///< the reference COG state drawn to the estimate with time constant reference_anchor / omega (0: not anchored)
 };
 
