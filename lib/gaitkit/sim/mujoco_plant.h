@@ -60,7 +60,7 @@ struct MujocoPlantOptions {
   double swing_height = 0.05;  ///< m, apex of the swing arch
   double swing_fraction = 1.0;  ///< the swing foot lands at this fraction of the single support
   int ik_iterations = 2;       ///< DLS iterations per control period (warm-started)
-  double ik_damping = 1e-3;    ///< DLS damping lambda^2
+  double ik_damping = 1e-2;    ///< DLS damping lambda^2 (1e-3: JVRC-1's IK alternated between two solutions every period, its soles chattering on the floor at 500 Hz)
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
   double servo_kd = 0;         ///< N m s/rad, extra D on the velocity error (explicit; the model's kv is implicit)
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
