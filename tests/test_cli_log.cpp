@@ -308,8 +308,7 @@ TEST(LogCli, ReadmeSectionRunsAsPrinted) {
 // On the multibody plant's logs (README "gait-log"): with the COG's acceleration from the
 // kinematics in (24) (gait-sim --com-acceleration kinematic), no push is found in a walk
 // without one, and a 15 N s forward push 0.3 into the single support of step 3 is found at
-// its onset, impulse and direction (the first detection; the robot falls 0.4 s later and
-// its fall makes small events of its own).
+// its onset, impulse and direction, the only event of the log (the robot recovers it).
 TEST(LogCli, MultibodyLogsWithTheKinematicAcceleration) {
   test::TempDir dir;
   test::write_file(dir / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.3},"duration":0.1,)"
@@ -332,4 +331,5 @@ TEST(LogCli, MultibodyLogsWithTheKinematicAcceleration) {
   EXPECT_NEAR(std::stod(f[5]), 15.0, 1.5) << line;  // impulse_ns within 10 %
   EXPECT_LT(angle_diff(std::stod(f[9]), 0.0), 5.0) << line;
   EXPECT_EQ(f[13], "3") << line;  // step
+  EXPECT_FALSE(std::getline(in, line)) << "one push, no other event: " << line;
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "gaitkit/control/estimator.h"
+#include "gaitkit/io/json.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/mujoco_plant.h"
 #include "support/sim_runs.h"
@@ -159,6 +160,49 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
     EXPECT_EQ(r.exit_code, 2) << c.extra << ": " << r.err;
     EXPECT_NE(r.err.find(c.start), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
+  }
+}
+
+// gait-fit on a multibody log (issue 13): the robot walks straight.json under the feedback
+// with g_LPF 25 rad/s and poles -12, -3.4, -1.3 (not the defaults), a 20 N s forward push 0.3
+// into the single support of step 3, 3 N / 0.05 m/s^2 sensor noise. Against the controller's
+// own output (the logged ZMP command, --target auto) the fit identifies the commanded values
+// (the plant does not enter). Against what the robot did (--target zmp, the measured ZMP: the
+// LIPM does not model the legs' angular momentum, 2 cm RMS) it may say the model does not
+// explain the data, but whatever it reports lies within 3 reported std of the truth: never a
+// confident wrong number.
+TEST(MujocoPlantCli, FitOnAMultibodyLogIsExactOrSilent) {
+  test::TempDir tmp;
+  test::write_file(tmp / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.3},"duration":0.1,)"
+                                      R"("profile":"rectangle","magnitude":200,"direction_deg":0,"height":0.81})");
+  const auto sim = test::run(test::tool("gait-sim").string() + " run " + (test::source_dir() / "data/plans/straight.json").string() +
+                             " --robot " + (test::source_dir() / "data/robots/robot.json").string() + " --plant mujoco --model " +
+                             model_path() + " --com-acceleration kinematic --strategy feedback --lpf-cutoff 25 --poles -12,-3.4,-1.3" +
+                             " --force-noise 3 --imu-noise 0.05 --push " + (tmp / "push.json").string() + " -o " +
+                             (tmp / "log.csv").string() + " --summary " + (tmp / "summary.json").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  ASSERT_TRUE(io::Json::parse(test::read_file(tmp / "summary.json"))["recovered"].get<bool>());
+  const std::array<double, 4> truth{25, -12, -3.4, -1.3};
+  auto values = [](const io::Json& j) {
+    std::array<io::Json, 4> v{j["lpf_cutoff_radps"], j["poles"][0], j["poles"][1], j["poles"][2]};
+    return v;
+  };
+  for (const char* target : {"auto", "zmp"}) {
+    const std::string out = (tmp / (std::string(target) + ".json")).string();
+    const auto fit = test::run(test::tool("gait-fit").string() + " joint " + (tmp / "log.csv").string() + " --target " + target +
+                               " -q -o " + out);
+    ASSERT_EQ(fit.exit_code, 0) << target << ": " << fit.err;
+    const io::Json j = io::Json::parse(test::read_file(out));
+    const auto v = values(j);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (std::string(target) == "auto") {
+        ASSERT_TRUE(v[i]["value"].is_number()) << j.dump();
+        EXPECT_NEAR(v[i]["value"].get<double>(), truth[i], 1e-9 * std::abs(truth[i])) << "the command is the controller's own";
+      } else if (v[i]["value"].is_number()) {
+        EXPECT_LE(std::abs(v[i]["value"].get<double>() - truth[i]), 3 * v[i]["std"].get<double>())
+            << "parameter " << i << ": a confident wrong number\n" << j.dump();
+      }
+    }
   }
 }
 
