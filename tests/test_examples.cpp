@@ -11,6 +11,8 @@
 //     run instead;
 //   - the 50 x 50 recovery maps (up to 30,000 simulations, 81 s on two cores) run on a
 //     3 x 3 grid of the same axes;
+//   - the estimator and multibody studies run with --quick (one push, one walk: their full
+//     runs are 17-23 s of multibody simulation, minutes under the sanitizers);
 //   - commands that read ../shared are skipped when it is absent, the plot scripts when
 //     /usr/bin/python3 has no matplotlib (both say so).
 #include <gtest/gtest.h>
@@ -110,7 +112,8 @@ std::vector<std::string> help_example(const std::string& help) {
 const char* kHelps[] = {"gait-plan",  "gait-react",     "gait-sim",       "gait-sim run",        "gait-sim sweep",
                         "gait-sim merge", "gait-fit",   "gait-fit lpf",   "gait-fit poles",      "gait-fit joint",
                         "gait-robot", "gait-robot describe", "gait-robot check", "scripts/sweep-parallel",
-                        "scripts/sweep-slurm", "scripts/plot-trajectory", "scripts/plot-map", "scripts/plot-fit"};
+                        "scripts/sweep-slurm", "scripts/plot-trajectory", "scripts/plot-map", "scripts/plot-fit",
+                        "scripts/estimator-study", "scripts/multibody-study"};
 
 std::string help_command(const std::string& h) {
   if (h.rfind("scripts/", 0) == 0) return (test::source_dir() / h).string() + " --help";
@@ -148,7 +151,9 @@ Example example_at(const Source& s) {
 struct Rules {
   bool full = std::getenv("GAITKIT_FULL_EXAMPLES") != nullptr;
   const std::vector<std::pair<std::string, std::string>> smaller = {
-      {"--impulse 0:60:50 --onset 0:0.8:50", "--impulse 0:60:3 --onset 0:0.8:3"}};
+      {"--impulse 0:60:50 --onset 0:0.8:50", "--impulse 0:60:3 --onset 0:0.8:3"},
+      {"scripts/estimator-study -o", "scripts/estimator-study --quick -o"},
+      {"scripts/multibody-study -o", "scripts/multibody-study --quick -o"}};
   const std::vector<std::string> builders = {"scripts/test", "scripts/bench", "scripts/demo"};
   std::map<std::string, int> used;
 
@@ -239,8 +244,11 @@ void run_examples(const std::vector<Example>& examples, Rules& rules) {
       EXPECT_EQ(r.exit_code, 0) << e.where << ": " << command << "\n" << r.err;
       const bool warned = r.err.find("warning") != std::string::npos || r.err.find("infeasible") != std::string::npos;
       EXPECT_FALSE(warned) << e.where << ": " << command << "\n" << r.err;
-      for (const auto& o : outputs_of(command))
-        EXPECT_TRUE(fs::is_regular_file(co.root() / o)) << e.where << ": " << command << ": no " << o << " written";
+      for (const auto& o : outputs_of(command)) {  // a file, or a study's output folder with files in it
+        const fs::path p = co.root() / o;
+        EXPECT_TRUE(fs::is_regular_file(p) || (fs::is_directory(p) && !fs::is_empty(p)))
+            << e.where << ": " << command << ": no " << o << " written";
+      }
     }
   }
 }
