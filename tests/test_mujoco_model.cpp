@@ -381,6 +381,47 @@ TEST(MujocoCli, WritesTheModelAtomically) {
   EXPECT_FALSE(fs::exists(tmp / "robot2.json"));
 }
 
+// --effort JOINT=LIMIT replaces the URDF's effort in the model's actuator force range: a
+// name or a glob, the last match winning; the other actuators keep the URDF's. A pattern
+// matching no actuated joint and a limit that is not a positive number are usage errors:
+// exit 2, one line, nothing written.
+TEST(MujocoCli, EffortOverridesTheUrdfsLimits) {
+  TempDir tmp;
+  auto forcerange = [&](const std::string& text, const std::string& joint) {
+    const auto at = text.find("<general name=\"" + joint + "\"");
+    const auto fr = text.find("forcerange=\"", at);
+    return text.substr(fr + 12, text.find('"', fr + 12) - fr - 12);
+  };
+  const auto res = run(hrp2_command(tmp / "m.xml") + " --effort '*_knee=500' --effort 'r_knee=123.5' -o " + q(tmp / "r.json"));
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const std::string text = read_file(tmp / "m.xml");
+  EXPECT_EQ(forcerange(text, "r_knee"), "-123.5 123.5");
+  EXPECT_EQ(forcerange(text, "l_knee"), "-500 500");
+  EXPECT_EQ(forcerange(text, "r_hip_pitch"), "-300 300") << "the URDF's";
+  EXPECT_NE(text.find("--effort &apos;*_knee=500&apos; --effort &apos;r_knee=123.5&apos;"), std::string::npos)
+      << "the command recorded in the model";
+  EXPECT_NO_THROW(sim::load_mujoco_model((tmp / "m.xml").string()));
+  struct Case {
+    std::string flag, error;
+  };
+  for (const Case& c : {Case{"'nope*=100'", "gait-robot: --effort: 'nope*' matches no actuated joint of the URDF\n"},
+                        Case{"'r_knee=-3'", "gait-robot: --effort: 'r_knee=-3': expected JOINT=LIMIT, a joint name or glob and a positive force limit (N m)\n"},
+                        Case{"'r_knee'", "gait-robot: --effort: 'r_knee': expected JOINT=LIMIT, a joint name or glob and a positive force limit (N m)\n"},
+                        Case{"'=5'", "gait-robot: --effort: '=5': expected JOINT=LIMIT, a joint name or glob and a positive force limit (N m)\n"},
+                        Case{"'r_knee=inf'", "gait-robot: --effort: 'r_knee=inf': expected JOINT=LIMIT, a joint name or glob and a positive force limit (N m)\n"}}) {
+    const auto bad = run(hrp2_command(tmp / "bad.xml") + " --effort " + c.flag + " -o " + q(tmp / "bad.json"));
+    EXPECT_EQ(bad.exit_code, 2) << c.flag;
+    EXPECT_EQ(bad.err, c.error);
+    EXPECT_FALSE(fs::exists(tmp / "bad.xml"));
+    EXPECT_FALSE(fs::exists(tmp / "bad.json"));
+  }
+  const auto alone = run(q(tool("gait-robot")) + " describe " + q(data("hrp2class.urdf")) + " --foot r_foot --foot l_foot" +
+                         " --effort 'r_knee=5' -o " + q(tmp / "bad.json"));
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_EQ(alone.err, "gait-robot: --effort: only with --mjcf (it sets the MuJoCo model's actuator limits)\n");
+  EXPECT_FALSE(fs::exists(tmp / "bad.json"));
+}
+
 TEST(MujocoCli, RobotWithoutForceSensorsIsExit2) {
   // A tiny biped with feet but no sensor-named frames: --mjcf cannot place the F/T sites.
   TempDir tmp;

@@ -9,11 +9,13 @@
 
 #include "gaitkit/control/estimator.h"
 #include "gaitkit/io/json.h"
+#include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/mujoco_plant.h"
 #include "support/sim_runs.h"
 
 using namespace gaitkit;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -161,6 +163,38 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
     EXPECT_NE(r.err.find(c.start), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
+}
+
+// JVRC-1 (../shared, read-only) walks the 6-step walk on the multibody plant: its model from
+// gait-robot describe at the half-sitting posture with the knees' force limit raised to
+// 200 N m (the URDF gives 100 N m to every body joint, and the knees need 120-150 N m at a
+// 0.81 m COG: with 100 N m it sags and falls, README), combined strategy, kinematic COG
+// acceleration: recovered, the estimated COG on the plan within 1 cm RMS and 3 cm, the
+// measured ZMP inside the support in 99 % of the ticks.
+TEST(MujocoPlant, Jvrc1Walks) {
+  GAITKIT_REQUIRE_SHARED();
+  const fs::path jv = test::shared_dir() / "robots" / "jvrc1";
+  if (!fs::exists(jv / "jvrc1.urdf")) GTEST_SKIP() << jv / "jvrc1.urdf" << " not found: JVRC-1 absent, test skipped";
+  test::TempDir tmp;
+  auto q = [](const fs::path& p) { return "'" + p.string() + "'"; };
+  const auto res = test::run(q(test::tool("gait-robot")) + " describe " + q(jv / "jvrc1.urdf") + " --posture " +
+                             q(jv / "half-sitting.json") + " --sole-file " + q(jv / "R_ANKLE_P_S.rsdf") + " --sole-file " +
+                             q(jv / "L_ANKLE_P_S.rsdf") + " --ft rfsensor --ft lfsensor --effort '*_KNEE=200' --mjcf " +
+                             q(tmp / "jvrc1.xml") + " -o " + q(tmp / "robot.json"));
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const robot::Robot robot = robot::load_robot((tmp / "robot.json").string());
+  const plan::Footsteps walk = test::walk(6);
+  sim::SimConfig cfg;
+  cfg.sensors.com_acceleration = sim::ComAcceleration::Kinematic;
+  sim::ClosedLoop loop(walk, robot, cfg);
+  sim::MujocoPlant plant(robot, (tmp / "jvrc1.xml").string(), walk, cfg.dt, cfg.sensors);
+  const sim::SimResult r = loop.run(plant, std::nullopt);
+  std::printf("[ measured ] JVRC-1, 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
+              int(r.recovered), r.com_tracking_rms, r.com_tracking_max, r.zmp_inside_support_fraction);
+  EXPECT_TRUE(r.recovered) << r.fall_reason << " at " << r.fall_time.value_or(-1);
+  EXPECT_LT(r.com_tracking_rms, 0.01);
+  EXPECT_LT(r.com_tracking_max, 0.03);
+  EXPECT_GT(r.zmp_inside_support_fraction, 0.99);
 }
 
 // gait-fit on a multibody log (issue 13): the robot walks straight.json under the feedback

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "gaitkit/io/cli.h"
+#include "gaitkit/io/error.h"
 #include "gaitkit/io/json.h"
 #include "gaitkit/io/cli11.h"
 #include "gaitkit/io/output.h"
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     std::string urdf, posture_file, output = "-", imu, mjcf;
-    std::vector<std::string> soles, sole_files, feet, ft;
+    std::vector<std::string> soles, sole_files, feet, ft, efforts;
     double gravity = 9.81, step_cycle = 0;
     CLI::App* describe = app.add_subcommand(
         "describe",
@@ -54,6 +55,10 @@ int main(int argc, char** argv) {
         ->check(gaitkit::io::cli::positive())
         ->default_str("");
     describe->add_option("-o,--output", output, "robot document, or - for stdout (default)");
+    describe->add_option("--effort", efforts,
+                         "JOINT=LIMIT: the MuJoCo model's actuator force limit for the joints matching JOINT (a name or a "
+                         "glob, e.g. '*_KNEE=300'), N m (N for a prismatic joint), instead of the URDF's effort (repeat; "
+                         "the last match wins; with --mjcf)");
     describe->add_option("--mjcf", mjcf,
                          "also write the MuJoCo model (MJCF) of the robot at the posture: free joint 'root', sole boxes,\n"
                          "F/T and IMU sites and sensors, position actuators (contract: lib/gaitkit/sim/mjcf_export.h)");
@@ -75,6 +80,9 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    if (!efforts.empty() && mjcf.empty()) throw InputError("--effort: only with --mjcf (it sets the MuJoCo model's actuator limits)");
+    std::vector<std::pair<std::string, double>> effort;
+    for (const auto& e : efforts) effort.push_back(sim::parse_effort_override(e));
     const std::string urdf_text = io::read_text(urdf);
     const robot::Model model = robot::parse_urdf(urdf_text, io::source_name(urdf));
     robot::DescribeOptions opt;
@@ -106,6 +114,8 @@ int main(int argc, char** argv) {
       if (gravity != 9.81) arg("--gravity", io::format_number(gravity));
       if (step_cycle > 0) arg("--step-cycle", io::format_number(step_cycle));
       sim::MjcfOptions mo;
+      for (const auto& e : efforts) arg("--effort", "'" + e + "'");
+      mo.effort = effort;
       mo.command = command + " --mjcf " + robot::base_name(mjcf);
       const std::string xml = sim::mjcf_from_urdf(urdf_text, model, r, mo);
       io::OutputFile mj(mjcf);

@@ -1,5 +1,7 @@
 #include "gaitkit/sim/mjcf_export.h"
 
+#include <fnmatch.h>
+
 #include <mujoco/mujoco.h>
 #include <tinyxml.h>  // TinyXML v1, the XML library of bookworm's urdfdom (see robot/sole.cpp)
 
@@ -18,6 +20,14 @@
 #endif
 
 namespace gaitkit::sim {
+
+std::pair<std::string, double> parse_effort_override(const std::string& text) {
+  const auto eq = text.rfind('=');
+  const std::optional<double> v = eq == std::string::npos ? std::nullopt : io::parse_number(text.substr(eq + 1));
+  if (eq == std::string::npos || eq == 0 || !v || !(*v > 0) || !std::isfinite(*v))
+    throw InputError("--effort: '" + text + "': expected JOINT=LIMIT, a joint name or glob and a positive force limit (N m)");
+  return {text.substr(0, eq), *v};
+}
 
 const char* gaitkit_version() { return GAITKIT_VERSION; }
 
@@ -341,6 +351,7 @@ std::vector<double> actuators(TiXmlElement* mj, const Writer& w) {
   std::vector<double> ctrl;
   TiXmlElement* equality = nullptr;
   TiXmlElement* list = add(mj, "actuator");
+  std::vector<bool> matched(w.opt.effort.size(), false);
   for (int j = 0; j < m->njnt; ++j) {
     if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;
     const std::string name = mj_id2name(m, mjOBJ_JOINT, j);
@@ -364,10 +375,16 @@ std::vector<double> actuators(TiXmlElement* mj, const Writer& w) {
                            {"biastype", "affine"}});
     a->SetAttribute("ctrllimited", m->jnt_limited[j] ? "true" : "false");
     if (m->jnt_limited[j]) a->SetAttribute("ctrlrange", nums(m->jnt_range + 2 * j, 2));
-    a->SetAttribute("forcelimited", uj.effort ? "true" : "false");
-    if (uj.effort) a->SetAttribute("forcerange", format_number(-*uj.effort) + " " + format_number(*uj.effort));
+    std::optional<double> effort = uj.effort;
+    for (std::size_t k = 0; k < w.opt.effort.size(); ++k)
+      if (fnmatch(w.opt.effort[k].first.c_str(), name.c_str(), 0) == 0) effort = w.opt.effort[k].second, matched[k] = true;
+    a->SetAttribute("forcelimited", effort ? "true" : "false");
+    if (effort) a->SetAttribute("forcerange", format_number(-*effort) + " " + format_number(*effort));
     ctrl.push_back(w.value(name.c_str()));
   }
+  for (std::size_t k = 0; k < matched.size(); ++k)
+    if (!matched[k])
+      throw InputError("--effort: '" + w.opt.effort[k].first + "' matches no actuated joint of the URDF");
   return ctrl;
 }
 

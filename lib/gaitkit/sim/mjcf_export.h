@@ -35,7 +35,8 @@
 //   floor         plane geom on z = 0.
 //   actuators     one PD servo (general actuator, force kp (u - q) - kv q') per moving,
 //                 non-mimic URDF joint, named as the joint: kp, kv, ctrlrange = the URDF limits, forcerange = +-effort
-//                 (forcelimited) when the URDF gives an effort. Mimic joints follow their
+//                 (forcelimited) when the URDF gives an effort or MjcfOptions::effort (gait-robot
+//                 describe --effort) replaces it. Mimic joints follow their
 //                 master through an equality constraint.
 //   joints        damping and armature on every hinge/slide joint; ranges = URDF limits.
 //   option        timestep, implicit integrator (servo kv and joint damping implicit),
@@ -48,6 +49,8 @@
 // named "world" or a joint named "root"; "<urdf>: MuJoCo: <message>" when MuJoCo rejects
 // the URDF; "<urdf>: MuJoCo reads ..." when its reading differs from gaitkit's.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gaitkit/robot/model.h"
 #include "gaitkit/robot/robot.h"
@@ -63,7 +66,15 @@ struct MjcfOptions {
   double armature = 0.1;       ///< kg m^2, every hinge/slide joint
   double sole_thickness = 0.02;  ///< m
   double timestep = 0.001;     ///< s
+  /// Force limits replacing the URDF's efforts, in order (the last match wins): a joint name
+  /// or a glob (fnmatch: *, ?, [...]) and the limit, N m (N for a prismatic joint). A pattern
+  /// that matches no actuated joint is an InputError.
+  std::vector<std::pair<std::string, double>> effort;
 };
+
+/// "JOINT=LIMIT" (gait-robot describe --effort) as an MjcfOptions::effort entry; InputError
+/// naming the flag unless JOINT is non-empty and LIMIT a positive finite number.
+std::pair<std::string, double> parse_effort_override(const std::string& text);
 
 /// The MJCF text of `robot` (a describe() result of `model`, which was parsed from
 /// `urdf_text`).
