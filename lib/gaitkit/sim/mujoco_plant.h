@@ -35,7 +35,7 @@
 //                  joints: the COG (mj_jacSubtreeCom), both foot origins with their yaw (sites
 //                  rf_/lf_foot_origin), the pelvis upright with the mean yaw of the feet; the
 //                  joint solution is the position actuators' target (arms and torso held at the
-//                  posture);
+//                  posture); one DLS step per control period from the last solution (resolved-rate);
 //   sensors        ft_wrench and imu_acceleration of mujoco_model.h with gaitkit's noise, bias and
 //                  delay; the COG estimate from the joint encoders and the IMU orientation
 //                  (forward kinematics relative to a foot on the ground: leg odometry from the
@@ -59,8 +59,8 @@ namespace gaitkit::sim {
 struct MujocoPlantOptions {
   double swing_height = 0.05;  ///< m, apex of the swing arch
   double swing_fraction = 1.0;  ///< the swing foot lands at this fraction of the single support
-  int ik_iterations = 2;       ///< DLS iterations per control period (warm-started)
-  double ik_damping = 1e-2;    ///< DLS damping lambda^2 (1e-3: JVRC-1's IK alternated between two solutions every period, its soles chattering on the floor at 500 Hz)
+  int ik_iterations = 1;       ///< DLS iterations per control period, warm-started from the last solution (2: JVRC-1's solution alternated between two postures every period, its soles chattering at 500 Hz)
+  double ik_damping = 1e-3;    ///< DLS damping lambda^2 (1e-2 slowed the swing foot of a reactive step: a 30 N s push the robot recovered made it fall)
   double push_height = 0;      ///< m above the sole plane; 0: at the root body's COM
   double servo_kd = 0;         ///< N m s/rad, extra D on the velocity error (explicit; the model's kv is implicit)
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
