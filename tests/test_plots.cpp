@@ -74,16 +74,17 @@ class Plots : public ::testing::Test {
     return figs;
   }
 
-  /// A recovery map on an n x n grid of impulse x onset (recovered below a line).
-  fs::path map(int n) {
-    const fs::path p = tmp_ / ("map" + std::to_string(n) + ".csv");
+  /// A recovery map on an n x n grid of impulse x onset (recovered below the line
+  /// impulse = limit - 20 onset).
+  fs::path map(int n, double limit = 40) {
+    const fs::path p = tmp_ / ("map" + std::to_string(n) + "-" + std::to_string(int(limit)) + ".csv");
     std::ostringstream s;
     s << "impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
          "fall_time_s,peak_zmp_deviation_m,modified_steps,replans\n";
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         const double impulse = 60.0 * i / (n - 1), onset = 0.8 * j / (n - 1);
-        const bool ok = impulse < 40 - 20 * onset;
+        const bool ok = impulse < limit - 20 * onset;
         s << impulse << "," << onset << ",0,0.1,20,-0.5,-3.5,-20,combined," << ok << "," << (ok ? "" : "3.5") << ",0.1,0,0\n";
       }
     test::write_file(p, s.str());
@@ -197,5 +198,38 @@ TEST_F(Plots, RecordedPushesAreListedWithTheMapOutcomeOfTheirCell) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.err, "plot-map: other.csv: missing column(s) direction_deg, cycle_time_s in header log,push,impulse_ns "
                      "(expected the CSV of gait-log pushes --csv)\n");
+  EXPECT_FALSE(fs::exists(tmp_ / "bad.png"));
+}
+
+// --compare OTHER: the other map's recovered boundary on each panel, its fraction and the
+// cells only one of the two recovers in the table (4 x 4 grid, impulses 0, 20, 40, 60 N s:
+// below 40 - 20 onset this map recovers 20 N s at every onset, the other (30 - 20 onset)
+// only at the first two); a map of another grid is refused: exit 2, one line, no PNG.
+TEST_F(Plots, CompareCountsTheCellsOnlyOneMapRecovers) {
+  const std::string env = "cd " + q(tmp_.path()) + " && PYTHONPATH=" + q(tmp_ / "hook") + " GAITKIT_PLOT_REPORT=" +
+                          q(tmp_ / "report.jsonl") + " PATH=/usr/bin:$PATH " + q(test::source_dir() / "scripts/plot-map") +
+                          " " + q(map(4));
+  const auto r = test::run(env + " --compare " + q(map(4, 30)) + " --compare-label LIPM -o cmp.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp_ / "cmp.png"));
+  std::istringstream in(r.out);
+  std::string head, row;
+  std::getline(in, head);
+  std::getline(in, row);
+  std::istringstream h(head), v(row);
+  std::vector<std::string> hs, vs;
+  for (std::string w; h >> w;) hs.push_back(w);
+  for (std::string w; v >> w;) vs.push_back(w);
+  ASSERT_EQ(hs, (std::vector<std::string>{"strategy", "direction_deg", "recovered_fraction", "recovered/runs", "LIPM_fraction",
+                                          "only_here", "only_LIPM"})) << r.out;
+  ASSERT_EQ(vs.size(), hs.size()) << r.out;
+  EXPECT_EQ(vs[3], "8/16");
+  EXPECT_LT(std::stod(vs[4]), std::stod(vs[2]));
+  EXPECT_EQ(vs[5], "2");
+  EXPECT_EQ(vs[6], "0");
+  const auto bad = test::run(env + " --compare " + q(map(5)) + " -o bad.png");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "plot-map: --compare: " + map(5).string() + " is not a sweep of the same grid as " + map(4).string() +
+                         " (impulses, onsets, directions, strategies and swept parameters must agree)\n");
   EXPECT_FALSE(fs::exists(tmp_ / "bad.png"));
 }
