@@ -233,3 +233,29 @@ TEST_F(Plots, CompareCountsTheCellsOnlyOneMapRecovers) {
                          " (impulses, onsets, directions, strategies and swept parameters must agree)\n");
   EXPECT_FALSE(fs::exists(tmp_ / "bad.png"));
 }
+
+// The paper's claim per direction, from one map with combined and feedback: the cells only
+// combined recovers (here 20 N s at the last two onsets: quarters 0 0 1 1) and those only
+// feedback recovers (none).
+TEST_F(Plots, CombinedIsComparedWithEachOtherStrategy) {
+  std::string both = test::read_file(map(4));
+  std::string other = test::read_file(map(4, 30));
+  other = other.substr(other.find('\n') + 1);
+  for (std::size_t at; (at = other.find(",combined,")) != std::string::npos;) other.replace(at, 10, ",feedback,");
+  test::write_file(tmp_ / "two.csv", both + other);
+  const auto r = test::run("cd " + q(tmp_.path()) + " && PYTHONPATH=" + q(tmp_ / "hook") + " GAITKIT_PLOT_REPORT=" +
+                           q(tmp_ / "report.jsonl") + " PATH=/usr/bin:$PATH " + q(test::source_dir() / "scripts/plot-map") +
+                           " two.csv -o two.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto at = r.out.find("combined vs feedback");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::istringstream line(r.out.substr(at, r.out.find('\n', at) - at));
+  std::vector<std::string> w;
+  for (std::string x; line >> x;) w.push_back(x);
+  ASSERT_GE(w.size(), 10u) << r.out;
+  EXPECT_EQ(w[3], "0");  // direction
+  EXPECT_EQ(w[4], "2");  // only combined
+  EXPECT_EQ(w[5], "0");  // only feedback
+  EXPECT_EQ(w[6] + " " + w[7] + " " + w[8] + " " + w[9], "0 0 1 1,") << r.out;
+  EXPECT_EQ(r.out.find("combined vs step"), std::string::npos) << "no step strategy in the map";
+}
