@@ -211,3 +211,19 @@ TEST(FuzzRegression, MjcfSizeBeyondBounds) {
   expect_input_error([&] { compile(R"(nstack="300000000")"); }, "<size nstack=\"300000000\">");
   EXPECT_NE(compile(R"(njmax="1000" nconmax="200")"), nullptr);  // gait-robot describe --mjcf's sizes
 }
+
+// fuzz_mjcf (timeout: mj_forward did not return in 5 minutes, inside libccd's MPR): a box of
+// half size 1.1e75 m ("0111...1.125") in a robot model whose geoms collide with each other.
+// compile_mujoco_text refuses geom sizes and positions, body positions and joint values that
+// are not finite or beyond 1000 (m, rad) before anything runs MuJoCo's collision.
+TEST(FuzzRegression, MjcfShapeBeyondBounds) {
+  const auto compile = [](const std::string& box) {
+    const std::string mjcf = R"(<mujoco><worldbody><geom name="floor" type="plane" size="1 1 1"/>
+      <body name="b" pos="0 0 1"><freejoint/><geom name="huge" type="box" size=")" + box + R"("/></body>
+      </worldbody></mujoco>)";
+    return sim::compile_mujoco_text(mjcf, "fuzz.xml");
+  };
+  expect_input_error([&] { compile("0.1 0.09 0111111111111111111111111111111111111111111111111111111111111111111111111111.125"); },
+                     "fuzz.xml: MuJoCo model: size of geom 'huge': 1.1111111111111112e+74 is beyond gaitkit's bound 1000 (m, rad): not a robot model");
+  EXPECT_NE(compile("0.1 0.09 0.125"), nullptr);
+}

@@ -90,6 +90,31 @@ void check_mujoco_sizes(const std::string& text, const std::string& path) {
     }
 }
 
+// MuJoCo's collision (libccd's MPR on box, cylinder and mesh pairs) did not finish in five
+// minutes on a model with a box of half size 1.1e75 m (fuzz_mjcf): a compiled model is
+// refused when a geom's size or position, a body's position or a joint's reference or
+// keyframe value is not finite or beyond kMaxExtent (m, rad; a humanoid is metres large).
+constexpr double kMaxExtent = 1000;
+void check_mujoco_extent(const mjModel* m, const std::string& path) {
+  auto named = [&](const char* what, int type, int id) {
+    const char* name = mj_id2name(m, type, id);
+    return std::string(what) + " " + (name ? "'" + std::string(name) + "'" : "#" + std::to_string(id));
+  };
+  auto check = [&](const std::string& what, const mjtNum* v, int n) {
+    for (int k = 0; k < n; ++k)
+      if (!(std::abs(v[k]) <= kMaxExtent))
+        throw InputError(path + ": MuJoCo model: " + what + ": " + format_number(v[k]) + " is beyond gaitkit's bound " +
+                         format_number(kMaxExtent) + " (m, rad): not a robot model");
+  };
+  for (int g = 0; g < m->ngeom; ++g) {
+    check(named("size of geom", mjOBJ_GEOM, g), m->geom_size + 3 * g, 3);
+    check(named("position of geom", mjOBJ_GEOM, g), m->geom_pos + 3 * g, 3);
+  }
+  for (int b = 0; b < m->nbody; ++b) check(named("position of body", mjOBJ_BODY, b), m->body_pos + 3 * b, 3);
+  check("qpos0", m->qpos0, m->nq);
+  for (int k = 0; k < m->nkey; ++k) check(named("qpos of keyframe", mjOBJ_KEY, k), m->key_qpos + k * m->nq, m->nq);
+}
+
 Eigen::Vector3d vec3(const mjtNum* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
 Eigen::Matrix3d mat3(const mjtNum* p) {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(p);
@@ -120,7 +145,9 @@ MjModelPtr compile_mujoco_text(const std::string& text, const std::string& path)
   mjModel* m = mj_loadXML(path.c_str(), vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
   if (!m) throw InputError(path + ": MuJoCo: " + one_line(error));
-  return MjModelPtr(m);
+  MjModelPtr model(m);
+  check_mujoco_extent(m, path);
+  return model;
 }
 
 const ActuatedJoint& MujocoIndex::actuator(const std::string& joint) const {
@@ -223,6 +250,7 @@ MujocoModel load_mujoco_model(const std::string& path, const std::vector<Terrain
   mjModel* plain = mj_loadXML(path.c_str(), nullptr, error, sizeof error);  // MuJoCo's words for a bad file
   if (!plain) throw InputError(path + ": MuJoCo: " + one_line(error));
   out.model.reset(plain);
+  check_mujoco_extent(plain, path);
   if (!terrain.empty()) out.model = compile_mujoco_text(with_terrain(io::read_text(path), path, terrain), path);
   out.index = index_mujoco_model(out.model.get(), path);
   return out;
