@@ -420,14 +420,14 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   mjData* D = s.d.get();
   const double t = double(s.k) * s.dt;
   // the reference COG: the LIPM under the commanded ZMP over the period (13)
-  const plan::Segment& seg = s.segment_at(t);
+  const std::size_t si = s.plan->segment_at(std::min(t, s.plan->t_end()));  // the segment of t (segment_at)
+  const plan::Segment& seg = s.plan->segments()[si];
   const double w = seg.spec.omega;
   if (s.step.omega() != w) s.step = lipm::ExactStep(w, s.dt);
   // the ZMP the robot can realise: the command saturated to the support polygon of the feet
   // the walk has on the ground (as the LIPM plant realises it); a reference decelerated by a
   // ZMP beyond the toe would build a lag the COG tracking then pulls in with the foot tipping
-  const std::size_t si = s.plan->segment_at(std::min(t, s.plan->t_end()));
-  const Polygon support = support_polygon(s.robot, *s.walk, feet_in_contact(s.plan->segments()[si], si, s.walk->steps.size()));
+  const Polygon support = support_polygon(s.robot, *s.walk, feet_in_contact(seg, si, s.walk->steps.size()));
   const Eigen::Vector2d p_sat = support.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
   // the reference anchored on the robot's estimated state with the time constant
   // reference_anchor / omega (see MujocoPlantOptions)
