@@ -88,8 +88,8 @@ TEST(MujocoPlant, WalksDeterministically) {
   std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
               int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
   EXPECT_TRUE(r1.recovered) << r1.fall_reason << " at " << r1.fall_time.value_or(-1);
-  EXPECT_LT(r1.com_tracking_rms, 0.006);  // 0.28 cm measured (README: multibody status; the target is 1 cm)
-  EXPECT_LT(r1.com_tracking_max, 0.012);  // 0.60 cm measured (target 3 cm)
+  EXPECT_LT(r1.com_tracking_rms, 0.006);  // 0.37 cm measured (README: multibody status; the target is 1 cm)
+  EXPECT_LT(r1.com_tracking_max, 0.012);  // 0.91 cm measured (target 3 cm)
   EXPECT_GT(r1.zmp_inside_support_fraction, 0.98);
 }
 
@@ -145,6 +145,45 @@ TEST(MujocoPlant, KinematicComAccelerationSeesThePushNotTheGait) {
   EXPECT_NEAR(kin.impulse, kin.applied, 0.15 * kin.applied);
 }
 
+// The ground-reaction stabiliser and the angular-momentum compensation (mujoco_plant.h,
+// stabilizer.h) make the measured ZMP follow the command: on the 6-step walk its RMS distance
+// from the command, over the whole walk and over the single supports (where the swinging leg's
+// angular momentum moved it 4-5 cm), is well below the plant's without them (MujocoPlantOptions
+// with both off, as `gait-sim --stabilizer off`), the walk still recovered.
+TEST(MujocoPlant, StabilizerMakesTheMeasuredZmpFollowTheCommand) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  sim::SimConfig cfg;
+  cfg.sensors.com_acceleration = sim::ComAcceleration::Kinematic;
+  sim::ClosedLoop loop(walk, robot, cfg);
+  struct Rms {
+    double all = 0, ss = 0;
+    bool recovered = false;
+  };
+  auto run = [&](const sim::MujocoPlantOptions& opt) {
+    sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors, opt);
+    double all = 0, ss = 0;
+    int n = 0, ns = 0;
+    const sim::SimResult r = loop.run(plant, std::nullopt, [&](const sim::Tick& t) {
+      const double e2 = std::pow(t.p_meas[0] - t.p_cmd[0], 2) + std::pow(t.p_meas[1] - t.p_cmd[1], 2);
+      all += e2, ++n;
+      if (t.phase == plan::Phase::SS) ss += e2, ++ns;
+    });
+    return Rms{std::sqrt(all / n), std::sqrt(ss / ns), r.recovered};
+  };
+  sim::MujocoPlantOptions off;
+  off.stabilizer = sim::StabilizerGains{};
+  off.momentum_compensation = 0;
+  const Rms with = run(sim::MujocoPlantOptions{}), without = run(off);
+  std::printf("[ measured ] measured ZMP vs command, RMS: %.2f cm (single supports %.2f cm) with the stabiliser, "
+              "%.2f cm (%.2f cm) without\n",
+              100 * with.all, 100 * with.ss, 100 * without.all, 100 * without.ss);
+  EXPECT_TRUE(with.recovered);
+  EXPECT_TRUE(without.recovered);
+  EXPECT_LT(with.all, 0.8 * without.all);
+  EXPECT_LT(with.ss, 0.6 * without.ss);
+}
+
 TEST(MujocoPlantCli, ModelErrorsExit2) {
   test::TempDir tmp;
   const std::string sim = test::tool("gait-sim").string();
@@ -156,6 +195,7 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
   };
   for (const Case& c : {Case{" --plant mujoco", "--plant mujoco: give the robot's model with --model"},
                         Case{" --model x.xml", "--model: only with --plant mujoco"},
+                        Case{" --stabilizer off", "--stabilizer: only with --plant mujoco"},
                         Case{" --plant mujoco --model " + (tmp / "none.xml").string(), (tmp / "none.xml").string() + ": MuJoCo: "},
                         Case{" --plant mujoco --model " + (tmp / "bad.xml").string(), (tmp / "bad.xml").string() + ": MuJoCo: "}}) {
     const auto r = test::run(base + c.extra + " -o " + (tmp / "log.csv").string());
@@ -243,8 +283,9 @@ TEST(MujocoPlantCli, FitOnAMultibodyLogIsExactOrSilent) {
 // The paper's split on the multibody robot (combined strategy, the 6-step walk, forward
 // pushes 0.81 m high): a push the selector (28) keeps inside the support (8 N s as 40 N for
 // 0.2 s, the middle of the single support of step 2) is suppressed by the feedback alone:
-// recovered, no re-plan, no step moved. A large early one (30 N s as 300 N for 0.1 s, 0.1 s
-// into the same single support; feedback alone falls there) is recovered with a reactive
+// recovered, no re-plan, no step moved. A large early one (35 N s as 350 N for 0.1 s, 0.1 s
+// into the same single support; feedback alone falls there: with the ground-reaction
+// stabiliser it holds 30 N s) is recovered with a reactive
 // step: the next free step lands further forward. The estimator takes the kinematic COG
 // acceleration (the chest IMU's reads the gait as force, see above).
 sim::SimResult push_run(double impulse, double into_ss, double duration, sim::Strategy strategy) {
@@ -272,13 +313,13 @@ TEST(MujocoPlant, SmallPushIsSuppressedByTheFeedbackAlone) {
 }
 
 TEST(MujocoPlant, LargeEarlyPushChangesAStep) {
-  const sim::SimResult r = push_run(30.0, 0.1, 0.1, sim::Strategy::Combined);
+  const sim::SimResult r = push_run(35.0, 0.1, 0.1, sim::Strategy::Combined);
   EXPECT_TRUE(r.recovered) << r.fall_reason << " at " << r.fall_time.value_or(-1);
   ASSERT_GT(r.replans, 0);
   ASSERT_FALSE(r.modified_steps.empty());
   EXPECT_EQ(r.modified_steps.front().index, 3) << "the step the swing foot is moving to";
   EXPECT_GT(r.modified_steps.front().delta.x(), 0.02) << "m: forward, with the push";
-  const sim::SimResult fb = push_run(30.0, 0.1, 0.1, sim::Strategy::Feedback);
+  const sim::SimResult fb = push_run(35.0, 0.1, 0.1, sim::Strategy::Feedback);
   EXPECT_FALSE(fb.recovered) << "the feedback alone cannot hold this push (else the test shows nothing)";
 }
 

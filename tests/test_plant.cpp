@@ -1,6 +1,7 @@
 // The plant interface (sim/plant.h) and the LIPM plant (sim/lipm_plant.h): exact
 // integration against RK4, what its sensors read, the saturation to the support polygon,
-// and a controller that sees only the readings (a test plant that lies about the COG).
+// and a controller that sees only the readings (a test plant that lies about the COG); the
+// ground-reaction stabiliser of the multibody plant (sim/stabilizer.h) on linear foot models.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "gaitkit/sim/closed_loop.h"
 #include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/lipm_plant.h"
+#include "gaitkit/sim/stabilizer.h"
 #include "support/ode.h"
 #include "support/sim_runs.h"
 
@@ -216,3 +218,101 @@ TEST(Sensors, LiftedFootDoesNotCountInTheMeasuredZmp) {
   EXPECT_FALSE(sim::measured_zmp(right, sr, lifted, sl, 0.0, none, {false, false}));
 }
 
+
+// --- the ground-reaction stabiliser (sim/stabilizer.h)
+
+namespace {
+const sim::Polygon kRightSole = sim::Polygon::rectangle({0.0, -0.1}, 0.0, -0.1, 0.13, -0.06, 0.07);
+const sim::Polygon kLeftSole = sim::Polygon::rectangle({0.2, 0.1}, 0.0, -0.1, 0.13, -0.07, 0.06);
+constexpr double kSoleZ = 0.0;
+const Eigen::Vector3d kSensorR(0.0, -0.1, 0.1), kSensorL(0.2, 0.1, 0.1);
+
+// A foot pressed with f_z at `cop`, as its F/T sensor reads it.
+sim::Wrench pressed(double fz, const Eigen::Vector2d& cop, const Eigen::Vector3d& sensor) {
+  return sim::wrench_at_sensor(Eigen::Vector3d(0, 0, fz), Eigen::Vector3d(cop.x(), cop.y(), kSoleZ), sensor);
+}
+}  // namespace
+
+TEST(Stabilizer, DistributionSplitsTheZmpBetweenTheSoles) {
+  // single support: the stance foot takes the whole ZMP, at its closest point
+  sim::ZmpDistribution z = sim::distribute_zmp({0.05, -0.08}, {&kRightSole, nullptr});
+  EXPECT_EQ(z.alpha, 1.0);
+  EXPECT_LT((z.cop[0] - Eigen::Vector2d(0.05, -0.08)).norm(), 1e-15);
+  z = sim::distribute_zmp({0.5, 0.1}, {nullptr, &kLeftSole});
+  EXPECT_EQ(z.alpha, 0.0);
+  EXPECT_NEAR(z.cop[1].x(), 0.33, 1e-15) << "saturated to the toe";
+  // inside one sole: that foot carries everything
+  z = sim::distribute_zmp({0.0, -0.1}, {&kRightSole, &kLeftSole});
+  EXPECT_EQ(z.alpha, 1.0);
+  // between the soles on the line joining the closest points: alpha p_R + (1 - alpha) p_L = p_d
+  const Eigen::Vector2d p_d(0.1, 0.0);
+  z = sim::distribute_zmp(p_d, {&kRightSole, &kLeftSole});
+  EXPECT_GT(z.alpha, 0.0);
+  EXPECT_LT(z.alpha, 1.0);
+  EXPECT_LT((z.alpha * z.cop[0] + (1 - z.alpha) * z.cop[1] - p_d).norm(), 1e-12);
+  EXPECT_NEAR(z.alpha, (p_d - z.cop[1]).norm() / (z.cop[0] - z.cop[1]).norm(), 1e-12);
+}
+
+// A stance foot whose ankle servo (stiffness k) turns a tilt of its target into a moment:
+// the centre of pressure moves by k theta / f_z (toe-down pitch forward, roll about +x to
+// the right). The foot damping control then brings the centre of pressure to the desired
+// point at the rate K_a k + 1 / T_a, up to the share the leak keeps: the first-order response
+// of Kajita's damping control, in the sign convention of the servo.
+TEST(Stabilizer, FootDampingBringsTheCentreOfPressureToTheDesiredPoint) {
+  sim::StabilizerGains g;
+  g.ankle_admittance = 1e-3;
+  g.ankle_leak = 2.0;
+  const double dt = 1e-3, k = 30000.0, fz = 550.0;
+  sim::GroundReactionStabilizer st(g, dt);
+  const Eigen::Vector2d c0(0.0, -0.1), target(0.04, -0.12);
+  Eigen::Vector2d cop = c0;
+  const double rate = g.ankle_admittance * k + 1 / g.ankle_leak;
+  const Eigen::Vector2d final_cop = c0 + (target - c0) * (g.ankle_admittance * k / rate);
+  for (int n = 1; n <= 200; ++n) {
+    st.update(target, {&kRightSole, nullptr}, {kSensorR, kSensorL},
+              {pressed(fz, cop, kSensorR), sim::Wrench{}}, kSoleZ);
+    cop = c0 + k / fz * Eigen::Vector2d(st.tilt(0).y(), -st.tilt(0).x());
+    const Eigen::Vector2d expected = final_cop + (c0 - final_cop) * std::exp(-rate * n * dt);
+    ASSERT_LT((cop - expected).norm(), 0.01 * (target - c0).norm()) << "tick " << n << ": " << cop.transpose() << " vs " << expected.transpose();
+  }
+  EXPECT_LT((cop - target).norm(), 0.03 * (target - c0).norm());
+  EXPECT_GT(st.tilt(0).y(), 0) << "toe down for a centre of pressure ahead";
+  EXPECT_GT(st.tilt(0).x(), 0) << "rolled about +x for one to the right";
+  // lifted, the foot's tilt decays with T_a / 10 (it lands flat)
+  const double lifted = st.tilt(0).norm();
+  for (int n = 0; n < 2000; ++n)
+    st.update(target, {nullptr, &kLeftSole}, {kSensorR, kSensorL}, {sim::Wrench{}, pressed(fz, {0.2, 0.1}, kSensorL)},
+              kSoleZ);
+  EXPECT_LT(st.tilt(0).norm(), 1e-3 * lifted);
+}
+
+// Two feet whose normal forces part by k_v delta when the right one is lowered by delta / 2
+// and the left raised as much: the force difference control brings the right foot's share to
+// the distribution's alpha, up to the share the leak keeps.
+TEST(Stabilizer, ForceDifferenceControlGivesEachFootItsShare) {
+  sim::StabilizerGains g;
+  g.force_admittance = 3e-5;
+  g.force_leak = 2.0;
+  const double dt = 1e-3, kv = 2e5, F = 550.0;
+  sim::GroundReactionStabilizer st(g, dt);
+  const Eigen::Vector2d p_d(0.1, -0.02);
+  const double alpha = sim::distribute_zmp(p_d, {&kRightSole, &kLeftSole}).alpha;
+  ASSERT_GT(alpha, 0.55);
+  double fr = F / 2;
+  for (int n = 0; n < 3000; ++n) {
+    st.update(p_d, {&kRightSole, &kLeftSole}, {kSensorR, kSensorL},
+              {pressed(fr, {0.0, -0.1}, kSensorR), pressed(F - fr, {0.2, 0.1}, kSensorL)}, kSoleZ);
+    const double delta = st.height_offset(1) - st.height_offset(0);
+    fr = F / 2 + 0.5 * kv * delta;
+  }
+  const double loop = 2 * g.force_admittance * 0.5 * kv;  // d(f_R - f_L)/dt per unit error
+  const double expected = 0.5 + (alpha - 0.5) * loop / (loop + 1 / g.force_leak);
+  EXPECT_NEAR(fr / F, expected, 1e-3);
+  EXPECT_LT(st.height_offset(0), 0) << "the foot that must carry more is lowered";
+  // single support: the offset decays with T_f
+  const double before = st.height_offset(1);
+  for (int n = 0; n < 2000; ++n)
+    st.update(p_d, {&kRightSole, nullptr}, {kSensorR, kSensorL}, {pressed(F, {0.0, -0.1}, kSensorR), sim::Wrench{}},
+              kSoleZ);
+  EXPECT_NEAR(st.height_offset(1), before * std::exp(-2000 * dt / g.force_leak), 0.01 * before);
+}

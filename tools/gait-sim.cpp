@@ -78,6 +78,11 @@ struct Common {
         ->check(CLI::IsMember({"lipm", "mujoco"}))
         ->capture_default_str();
     app->add_option("--model", plant.model, "MuJoCo model of the robot (gait-robot describe --mjcf), with --plant mujoco");
+    app->add_option_function<std::string>(
+           "--stabilizer", [this](const std::string& v) { plant.stabilizer = v == "on"; },
+           "the multibody plant's ground-reaction stabiliser and angular-momentum compensation: on (default) or off "
+           "(the plant without them, for comparison), with --plant mujoco")
+        ->check(CLI::IsMember({"on", "off"}));
   }
   sim::SimConfig config() const {
     sim::SimConfig c;

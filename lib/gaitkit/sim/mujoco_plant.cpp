@@ -79,6 +79,11 @@ struct MujocoPlant::Impl {
   std::array<double, 2> xr{}, vr{};
   double zf = 0, vz = 0;  ///< the realised COG height and its rate (com_height_step)
   lipm::ExactStep step;
+  GroundReactionStabilizer stab;
+  // the planned motion's angular momentum about the COG (the IK solutions, planned_momentum_zmp)
+  std::vector<mjtNum> ik_q_prev;
+  Eigen::Vector3d L_prev = Eigen::Vector3d::Zero();
+  int L_known = 0;
   // swing state per side
   struct Swing {
     int target = -1;  ///< step being swung to, -1 in contact
@@ -140,7 +145,8 @@ struct MujocoPlant::Impl {
         dt(dt_),
         setup(s),
         noise(s, dt_),
-        opt(o) {
+        opt(o),
+        stab(o.stabilizer, dt_) {
     const mjModel* M = mm.model.get();
     if (std::abs(M->opt.timestep - dt) > 1e-12)
       throw InputError(mm.source + ": the model's timestep " + std::to_string(M->opt.timestep) +
@@ -226,7 +232,8 @@ struct MujocoPlant::Impl {
 
   // Damped least squares on the IK data: COG, both feet, pelvis orientation.
   void solve_ik(const Eigen::Vector3d& com, const std::array<Eigen::Vector3d, 2>& foot,
-                const std::array<double, 2>& yaw, int iterations) {
+                const std::array<double, 2>& yaw, int iterations,
+                const std::array<Eigen::Vector2d, 2>& tilt = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}) {
     const mjModel* M = mm.model.get();
     mjData* D = ik.get();
     const int nv = M->nv, n = int(dofs.size());
@@ -235,6 +242,12 @@ struct MujocoPlant::Impl {
     Eigen::VectorXd e(18);
     std::vector<mjtNum> dq(static_cast<std::size_t>(nv));
     const Eigen::Matrix3d pelvis_goal = yaw_matrix(0.5 * (yaw[0] + yaw[1]));
+    std::array<Eigen::Matrix3d, 2> foot_goal;
+    for (std::size_t sd = 0; sd < 2; ++sd)  // the walk's yaw, tilted by the stabiliser about the world axes
+      foot_goal[sd] = (Eigen::AngleAxisd(tilt[sd].x(), Eigen::Vector3d::UnitX()) *
+                       Eigen::AngleAxisd(tilt[sd].y(), Eigen::Vector3d::UnitY()))
+                          .toRotationMatrix() *
+                      yaw_matrix(yaw[sd]);
     for (int it = 0; it < iterations; ++it) {
       mj_kinematics(M, D);
       mj_comPos(M, D);
@@ -250,7 +263,7 @@ struct MujocoPlant::Impl {
         put(3 + 6 * sd, jp, 1.0);
         put(6 + 6 * sd, jr, 1.0);
         e.segment<3>(3 + 6 * sd) = foot[sd] - vec3(D->site_xpos + 3 * foot_site[sd]);
-        e.segment<3>(6 + 6 * sd) = rotation_error(mat3(D->site_xmat + 9 * foot_site[sd]), yaw_matrix(yaw[sd]));
+        e.segment<3>(6 + 6 * sd) = rotation_error(mat3(D->site_xmat + 9 * foot_site[sd]), foot_goal[std::size_t(sd)]);
       }
       mj_jacBody(M, D, nullptr, jr.data(), mm.index.root_body);
       put(15, jr, 0.3);
@@ -261,6 +274,35 @@ struct MujocoPlant::Impl {
       for (int c = 0; c < n; ++c) dq[std::size_t(dofs[std::size_t(c)])] = x(c);
       mj_integratePos(M, D->qpos, dq.data(), 1.0);
     }
+  }
+
+  // The ZMP shift of the planned motion's angular momentum about the COG, from the last two
+  // IK solutions: p = x - z x''/g + (-L'_y, L'_x) / (m g) (Kajita et al., "Introduction to
+  // Humanoid Robotics", (3.56)); the LIPM models only the first two terms. The swinging leg
+  // (moving forward below the COG) gives L'_y < 0 at the start of a single support: the
+  // measured ZMP led the command by 4-5 cm there, and lagged it by as much at the end.
+  Eigen::Vector2d planned_momentum_zmp() {
+    const mjModel* M = mm.model.get();
+    mjData* D = ik.get();
+    const std::size_t nq = std::size_t(M->nq);
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    if (ik_q_prev.size() == nq) {
+      mj_differentiatePos(M, D->qvel, dt, ik_q_prev.data(), D->qpos);
+      mj_kinematics(M, D);
+      mj_comPos(M, D);
+      mj_comVel(M, D);
+      mj_subtreeVel(M, D);
+      const Eigen::Vector3d L = vec3(D->subtree_angmom + 3 * mm.index.root_body);
+      if (L_known > 0) {
+        const Eigen::Vector3d dL = (L - L_prev) / dt;
+        const double mg = M->body_subtreemass[mm.index.root_body] * -M->opt.gravity[2];
+        shift = Eigen::Vector2d(-dL.y(), dL.x()) / mg;
+      }
+      L_prev = L;
+      L_known = 1;
+    }
+    ik_q_prev.assign(D->qpos, D->qpos + nq);
+    return shift;
   }
 
   // The joint servos: MuJoCo's position actuator is the P term, kp (u - q); the D term acts on
@@ -317,6 +359,24 @@ struct MujocoPlant::Impl {
   }
 };
 
+// The stabiliser's gains (stabilizer.h), as measured on straight.json (combined, kinematic COG
+// acceleration, with the angular-momentum compensation): the servos' stiffness of 30000 N m/rad
+// turns K_a = 1e-3 rad/(N m s) into a moment loop of 30 rad/s; 1.5e-3 without the wrench filter
+// made the feet rock in the rest phase (measured ZMP 4.8 cm RMS off the command there, against
+// 0.9) and 3e-3 fell. K_f = 3e-5 m/(N s): 5e-5 unfiltered rocked the rest phase too (9 cm),
+// 1e-4 fell. Leaks of 2 s (0.5 s, before the compensation: 2.61 against 2.46 cm RMS overall) and
+// a 10 ms filter of the wrenches (1.98 -> 1.88 cm). Kept below the gains that rock, for margin
+// on the other walks and robots (1.2e-3 and 4e-5 filtered: 1.69 cm, not taken).
+StabilizerGains MujocoPlantOptions::default_stabilizer() {
+  StabilizerGains g;
+  g.ankle_admittance = 1e-3;
+  g.ankle_leak = 2;
+  g.force_admittance = 3e-5;
+  g.force_leak = 2;
+  g.wrench_filter = 0.01;
+  return g;
+}
+
 MujocoPlant::MujocoPlant(const robot::Robot& robot, const std::string& model_path, const plan::Footsteps& walk,
                          double dt, const SensorSetup& sensors, const MujocoPlantOptions& opt)
     : impl_(std::make_unique<Impl>(robot, load_mujoco_model(model_path, terrain_for_walk(walk, robot)), dt, sensors,
@@ -344,6 +404,9 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.noise = SensorNoise(s.setup, s.dt);
   s.k = 0;
   s.swing = {};
+  s.stab.reset();
+  s.ik_q_prev.clear();
+  s.L_known = 0;
   reset_to_init(M, s.d.get(), s.mm.index);
   reset_to_init(M, s.ik.get(), s.mm.index);
   // the robot placed on the walk's initial feet with its COG on the plan's start
@@ -427,7 +490,8 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   // the ZMP the robot can realise: the command saturated to the support polygon of the feet
   // the walk has on the ground (as the LIPM plant realises it); a reference decelerated by a
   // ZMP beyond the toe would build a lag the COG tracking then pulls in with the foot tipping
-  const Polygon support = support_polygon(s.robot, *s.walk, feet_in_contact(seg, si, s.walk->steps.size()));
+  const std::vector<int> feet = feet_in_contact(seg, si, s.walk->steps.size());
+  const Polygon support = support_polygon(s.robot, *s.walk, feet);
   const Eigen::Vector2d p_sat = support.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
   // the reference anchored on the robot's estimated state with the time constant
   // reference_anchor / omega (see MujocoPlantOptions)
@@ -438,10 +502,11 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
       s.vr[a] += beta * (readings_.com_velocity[a] - s.vr[a]);
     }
   }
+  const Eigen::Vector2d momentum = s.opt.momentum_compensation * s.planned_momentum_zmp();
   for (int a = 0; a < 2; ++a) {
     lipm::Poly zp;
     if (!cmd.held && std::abs(p_sat(a) - cmd.p[a]) <= 1e-12) zp = cmd.over_period[a]; else zp.c[0] = p_sat(a);
-    zp.c[0] += cmd.p_F[a];  // the estimated push moves the reference with it
+    zp.c[0] += cmd.p_F[a] - momentum(a);  // the estimated push moves the reference with it
     const lipm::AxisState e = s.step(zp, s.xr[a], s.vr[a]);
     s.xr[a] = e.x, s.vr[a] = e.v;
   }
@@ -449,11 +514,26 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   std::array<Eigen::Vector3d, 2> foot;
   std::array<double, 2> yaw{};
   s.foot_targets(t1, foot, yaw);
+  // the ground-reaction stabiliser: the measured ZMP made to follow p_sat (stabilizer.h)
+  {
+    const auto on = feet_by_side(*s.walk, feet);
+    std::array<Polygon, 2> sole;
+    std::array<const Polygon*, 2> soles{};
+    std::array<Eigen::Vector3d, 2> sensor{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    for (std::size_t sd = 0; sd < 2; ++sd)
+      if (on[sd]) {
+        sole[sd] = sole_polygon(s.robot, *on[sd]);
+        soles[sd] = &sole[sd];
+        sensor[sd] = sensor_position(s.robot, *on[sd]);
+      }
+    s.stab.update(p_sat, soles, sensor, {readings_.right, readings_.left}, seg.spec.zmp_start.z());
+    for (int sd = 0; sd < 2; ++sd) foot[std::size_t(sd)].z() += s.stab.height_offset(sd);
+  }
   // COG tracking: the IK target leads the reference by the gain times the robot's lag behind
   // it (the position actuators' stiffness leaves a steady error under load)
   Eigen::Vector3d com_target(s.xr[0], s.xr[1], s.com_height_step(t1));
   for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
-  s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations);
+  s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations, {s.stab.tilt(0), s.stab.tilt(1)});
   s.command_joints(true);
 
   // the push on the root body, at the push height
@@ -472,6 +552,12 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   mj_comPos(M, D);
   mj_comVel(M, D);
   s.imu_over_step(false);
+  // the IMU's orientation at the new state, with the encoders it is combined with: the
+  // framequat sensor of the forward pass inside mj_step is one period old, and the COG
+  // estimate and its second difference (ComAcceleration::Kinematic) took the pelvis's
+  // rotation over that period as COG motion (0.087 m/s^2 RMS with the ankle stabiliser tilting
+  // the body at 1e-3 rad/(N m s), against 0.03 with the orientation of the same state)
+  s.imu_quat = Eigen::Quaterniond(mat3(D->site_xmat + 9 * s.mm.index.imu_site)).normalized();
   if (fc.total.points > 0 && fc.total.force.z() > 0)
     for (int a = 0; a < 2; ++a) truth_.zmp[a] = fc.total.cop(a);
   ++s.k;

@@ -26,6 +26,14 @@
 //                  1.34 -> 0.31 cm RMS; pushes recovered with feedback alone 10 -> 20 N s.
 //                  Its height is the walk's COG height (com_z of the plan) through a critically
 //                  damped filter of `height_bandwidth` (the plan's ramp is a velocity step);
+//                  Driven also by minus the ZMP shift of the planned motion's angular
+//                  momentum about the COG (momentum_compensation; planned_momentum_zmp in the
+//                  .cpp): the LIPM omits it, and the swinging leg moved the measured ZMP 4-5 cm
+//                  ahead of the command at the start of each single support and behind it at
+//                  the end;
+//   stabiliser     the ground-reaction stabiliser of stabilizer.h (foot damping and foot force
+//                  difference controls, Kajita et al. 2010) drives the measured ZMP to p_sat:
+//                  it tilts the feet's orientation targets and shifts their heights;
 //   feet           a foot in contact stays where the walk put it; a swinging foot moves from where
 //                  it lifted off to its step's position over the single support (horizontal:
 //                  a smooth cycloid-like blend, vertical: a sine arch of `swing_height`),
@@ -53,6 +61,7 @@
 #include "gaitkit/robot/robot.h"
 #include "gaitkit/sim/mujoco_model.h"
 #include "gaitkit/sim/plant.h"
+#include "gaitkit/sim/stabilizer.h"
 
 namespace gaitkit::sim {
 
@@ -66,6 +75,9 @@ struct MujocoPlantOptions {
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
   double height_bandwidth = 10.0;  ///< rad/s, of the filter the plan's COG height is realised through
   double reference_anchor = 1.0;  ///< the reference COG state drawn to the estimate with time constant reference_anchor / omega (0: not anchored)
+  double momentum_compensation = 1.0;  ///< the share of the planned motion's angular-momentum ZMP taken out of the reference's ZMP (0: none)
+  StabilizerGains stabilizer = default_stabilizer();  ///< the ground-reaction stabiliser (stabilizer.h)
+  static StabilizerGains default_stabilizer();
 };
 
 class MujocoPlant final : public Plant {

@@ -16,10 +16,13 @@ namespace gaitkit::sim {
 struct PlantChoice {
   std::string name = "lipm";  ///< "lipm" or "mujoco"
   std::string model;          ///< the MuJoCo model (MJCF) with "mujoco", empty otherwise
+  /// The multibody plant's ground-reaction stabiliser and angular-momentum compensation
+  /// (mujoco_plant.h); off: the plant as it was without them, for comparison.
+  bool stabilizer = true;
 };
 
 /// InputError for a model without --plant mujoco or --plant mujoco without a model, naming
-/// the flags, or for an unknown plant name.
+/// the flags, for --stabilizer off on the LIPM plant, or for an unknown plant name.
 void check_plant_choice(const PlantChoice& c);
 
 /// The plant for `walk` (the MuJoCo plant adds terrain under its elevated steps); the push
@@ -27,7 +30,8 @@ void check_plant_choice(const PlantChoice& c);
 std::unique_ptr<Plant> make_plant(const PlantChoice& c, const robot::Robot& robot, const plan::Footsteps& walk,
                                   double dt, const SensorSetup& sensors, double push_height = 0);
 
-/// "lipm", or {"name": "mujoco", "model": FILE, "model_fnv1a64": hash of the file's bytes}.
+/// "lipm", or {"name": "mujoco", "model": FILE, "model_fnv1a64": hash of the file's bytes,
+/// "stabilizer": bool}.
 io::Json plant_identity(const PlantChoice& c);
 
 }  // namespace gaitkit::sim
