@@ -80,8 +80,9 @@ struct MujocoPlant::Impl {
   double zf = 0, vz = 0;  ///< the realised COG height and its rate (com_height_step)
   lipm::ExactStep step;
   GroundReactionStabilizer stab;
-  // the planned motion's angular momentum about the COG (the IK solutions, planned_momentum_zmp)
+  // the planned motion's angular momentum about the COG (the IK solutions, update_momentum_zmp)
   std::vector<mjtNum> ik_q_prev;
+  Eigen::Vector2d momentum_zmp = Eigen::Vector2d::Zero();  ///< the shift of the last solution
   Eigen::Vector3d L_prev = Eigen::Vector3d::Zero();
   int L_known = 0;
   // swing state per side
@@ -233,7 +234,8 @@ struct MujocoPlant::Impl {
   // Damped least squares on the IK data: COG, both feet, pelvis orientation.
   void solve_ik(const Eigen::Vector3d& com, const std::array<Eigen::Vector3d, 2>& foot,
                 const std::array<double, 2>& yaw, int iterations,
-                const std::array<Eigen::Vector2d, 2>& tilt = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}) {
+                const std::array<Eigen::Vector2d, 2>& tilt = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()},
+                bool track_momentum = false) {
     const mjModel* M = mm.model.get();
     mjData* D = ik.get();
     const int nv = M->nv, n = int(dofs.size());
@@ -251,6 +253,7 @@ struct MujocoPlant::Impl {
     for (int it = 0; it < iterations; ++it) {
       mj_kinematics(M, D);
       mj_comPos(M, D);
+      if (it == 0 && track_momentum) update_momentum_zmp();
       auto put = [&](int row, const std::vector<mjtNum>& jac, double w) {
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < n; ++c) J(row + r, c) = w * jac[std::size_t(r * nv + dofs[std::size_t(c)])];
@@ -276,20 +279,20 @@ struct MujocoPlant::Impl {
     }
   }
 
-  // The ZMP shift of the planned motion's angular momentum about the COG, from the last two
+  // The ZMP shift of the planned motion's angular momentum about the COG, from the last three
   // IK solutions: p = x - z x''/g + (-L'_y, L'_x) / (m g) (Kajita et al., "Introduction to
   // Humanoid Robotics", (3.56)); the LIPM models only the first two terms. The swinging leg
   // (moving forward below the COG) gives L'_y < 0 at the start of a single support: the
   // measured ZMP led the command by 4-5 cm there, and lagged it by as much at the end.
-  Eigen::Vector2d planned_momentum_zmp() {
+  // Called by solve_ik on the last solution, whose kinematics and COM positions it has just
+  // computed (the shift is used one period later: the reference is stepped before the IK).
+  void update_momentum_zmp() {
     const mjModel* M = mm.model.get();
     mjData* D = ik.get();
     const std::size_t nq = std::size_t(M->nq);
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     if (ik_q_prev.size() == nq) {
       mj_differentiatePos(M, D->qvel, dt, ik_q_prev.data(), D->qpos);
-      mj_kinematics(M, D);
-      mj_comPos(M, D);
       mj_comVel(M, D);
       mj_subtreeVel(M, D);
       const Eigen::Vector3d L = vec3(D->subtree_angmom + 3 * mm.index.root_body);
@@ -302,7 +305,7 @@ struct MujocoPlant::Impl {
       L_known = 1;
     }
     ik_q_prev.assign(D->qpos, D->qpos + nq);
-    return shift;
+    momentum_zmp = shift;
   }
 
   // The joint servos: MuJoCo's position actuator is the P term, kp (u - q); the D term acts on
@@ -407,6 +410,7 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.stab.reset();
   s.ik_q_prev.clear();
   s.L_known = 0;
+  s.momentum_zmp.setZero();
   reset_to_init(M, s.d.get(), s.mm.index);
   reset_to_init(M, s.ik.get(), s.mm.index);
   // the robot placed on the walk's initial feet with its COG on the plan's start
@@ -502,7 +506,7 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
       s.vr[a] += beta * (readings_.com_velocity[a] - s.vr[a]);
     }
   }
-  const Eigen::Vector2d momentum = s.opt.momentum_compensation * s.planned_momentum_zmp();
+  const Eigen::Vector2d momentum = s.opt.momentum_compensation * s.momentum_zmp;
   for (int a = 0; a < 2; ++a) {
     lipm::Poly zp;
     if (!cmd.held && std::abs(p_sat(a) - cmd.p[a]) <= 1e-12) zp = cmd.over_period[a]; else zp.c[0] = p_sat(a);
@@ -533,7 +537,8 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   // it (the position actuators' stiffness leaves a steady error under load)
   Eigen::Vector3d com_target(s.xr[0], s.xr[1], s.com_height_step(t1));
   for (int a = 0; a < 2; ++a) com_target(a) += s.opt.com_gain * (s.xr[a] - readings_.com[a]);
-  s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations, {s.stab.tilt(0), s.stab.tilt(1)});
+  s.solve_ik(com_target, foot, yaw, s.opt.ik_iterations, {s.stab.tilt(0), s.stab.tilt(1)},
+             s.opt.momentum_compensation != 0);
   s.command_joints(true);
 
   // the push on the root body, at the push height
