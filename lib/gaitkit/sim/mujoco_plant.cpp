@@ -366,15 +366,18 @@ struct MujocoPlant::Impl {
 // acceleration, with the angular-momentum compensation): the servos' stiffness of 30000 N m/rad
 // turns K_a = 1e-3 rad/(N m s) into a moment loop of 30 rad/s; 1.5e-3 without the wrench filter
 // made the feet rock in the rest phase (measured ZMP 4.8 cm RMS off the command there, against
-// 0.9) and 3e-3 fell. K_f = 3e-5 m/(N s): 5e-5 unfiltered rocked the rest phase too (9 cm),
-// 1e-4 fell. Leaks of 2 s (0.5 s, before the compensation: 2.61 against 2.46 cm RMS overall) and
-// a 10 ms filter of the wrenches (1.98 -> 1.88 cm). Kept below the gains that rock, for margin
-// on the other walks and robots (1.2e-3 and 4e-5 filtered: 1.69 cm, not taken).
+// 0.9) and 3e-3 fell. The force difference control must act within the 0.1 s double support,
+// where the command crosses 0.2 m: K_f = 3e-5 m/(N s) left the measured ZMP 5.1 cm RMS behind it
+// there, 6e-5 3.8 cm, 1e-4 3.2 cm; without the wrench filter 5e-5 rocked the rest phase (9 cm)
+// and 1e-4 fell, and with it 1e-4 raised stairs.json's COG tracking maximum to 2.8 cm (2.6 cm
+// at 6e-5, the target is 3). Leaks of 2 s (0.5 s, before the compensation: 2.61 against
+// 2.46 cm RMS overall) and a 10 ms first-order filter of the wrenches (the 500 Hz contact
+// chatter). Gains kept below those that rock, for margin on the other walks and robots.
 StabilizerGains MujocoPlantOptions::default_stabilizer() {
   StabilizerGains g;
   g.ankle_admittance = 1e-3;
   g.ankle_leak = 2;
-  g.force_admittance = 3e-5;
+  g.force_admittance = 6e-5;
   g.force_leak = 2;
   g.wrench_filter = 0.01;
   return g;
