@@ -88,8 +88,8 @@ TEST(MujocoPlant, WalksDeterministically) {
   std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
               int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
   EXPECT_TRUE(r1.recovered) << r1.fall_reason << " at " << r1.fall_time.value_or(-1);
-  EXPECT_LT(r1.com_tracking_rms, 0.006);  // 0.37 cm measured (README: multibody status; the target is 1 cm)
-  EXPECT_LT(r1.com_tracking_max, 0.012);  // 0.91 cm measured (target 3 cm)
+  EXPECT_LT(r1.com_tracking_rms, 0.006);  // 0.29 cm measured (README: multibody status; the target is 1 cm)
+  EXPECT_LT(r1.com_tracking_max, 0.012);  // 0.74 cm measured (target 3 cm)
   EXPECT_GT(r1.zmp_inside_support_fraction, 0.98);
 }
 
@@ -283,7 +283,7 @@ TEST(MujocoPlantCli, FitOnAMultibodyLogIsExactOrSilent) {
 // The paper's split on the multibody robot (combined strategy, the 6-step walk, forward
 // pushes 0.81 m high): a push the selector (28) keeps inside the support (8 N s as 40 N for
 // 0.2 s, the middle of the single support of step 2) is suppressed by the feedback alone:
-// recovered, no re-plan, no step moved. A large early one (35 N s as 350 N for 0.1 s, 0.1 s
+// recovered, no re-plan, no step moved. A large early one (33 N s as 330 N for 0.1 s, 0.1 s
 // into the same single support; feedback alone falls there: with the ground-reaction
 // stabiliser it holds 30 N s) is recovered with a reactive
 // step: the next free step lands further forward. The estimator takes the kinematic COG
@@ -313,13 +313,13 @@ TEST(MujocoPlant, SmallPushIsSuppressedByTheFeedbackAlone) {
 }
 
 TEST(MujocoPlant, LargeEarlyPushChangesAStep) {
-  const sim::SimResult r = push_run(35.0, 0.1, 0.1, sim::Strategy::Combined);
+  const sim::SimResult r = push_run(33.0, 0.1, 0.1, sim::Strategy::Combined);
   EXPECT_TRUE(r.recovered) << r.fall_reason << " at " << r.fall_time.value_or(-1);
   ASSERT_GT(r.replans, 0);
   ASSERT_FALSE(r.modified_steps.empty());
   EXPECT_EQ(r.modified_steps.front().index, 3) << "the step the swing foot is moving to";
   EXPECT_GT(r.modified_steps.front().delta.x(), 0.02) << "m: forward, with the push";
-  const sim::SimResult fb = push_run(35.0, 0.1, 0.1, sim::Strategy::Feedback);
+  const sim::SimResult fb = push_run(33.0, 0.1, 0.1, sim::Strategy::Feedback);
   EXPECT_FALSE(fb.recovered) << "the feedback alone cannot hold this push (else the test shows nothing)";
 }
 

@@ -75,7 +75,12 @@ struct MujocoPlantOptions {
   double com_gain = 1.0;       ///< COG target = reference + com_gain (reference - estimate)
   double height_bandwidth = 10.0;  ///< rad/s, of the filter the plan's COG height is realised through
   double reference_anchor = 1.0;  ///< the reference COG state drawn to the estimate with time constant reference_anchor / omega (0: not anchored)
-  double momentum_compensation = 1.0;  ///< the share of the planned motion's angular-momentum ZMP taken out of the reference's ZMP (0: none)
+  /// The share of the planned motion's angular-momentum ZMP taken out of the reference's ZMP
+  /// (0: none). 0.7: on stairs.json with the IMU's acceleration the whole of it (1.0) moved the
+  /// COG 1.09 / 3.63 cm RMS / max off the plan (the target is 1 / 3 cm; 0.8: 0.91 / 3.09, 0.7:
+  /// 0.71 / 2.31), while on straight.json 0.7 leaves the measured ZMP as close to the command as
+  /// 1.0 (1.53 against 1.52 cm RMS, kinematic acceleration).
+  double momentum_compensation = 0.7;
   StabilizerGains stabilizer = default_stabilizer();  ///< the ground-reaction stabiliser (stabilizer.h)
   static StabilizerGains default_stabilizer();
 };
