@@ -469,8 +469,9 @@ const SensorReadings& MujocoPlant::measure(const Eigen::Vector3d& push) {
   // difference of the COG's offset from it. With MuJoCo's semi-implicit Euler step
   // (q_k = q_{k-1} + dt v_k) the second difference of positions over the last three states is
   // the velocity change over the last period, the interval of the IMU's reading
-  // (imu_over_step): measured against the true COG acceleration, 0.011 m/s^2 RMS on
-  // straight.json with no lag, 0.02 with one tick either way.
+  // (imu_over_step): with the encoders and the IMU orientation of the same state (advance) it
+  // is the true COG acceleration to rounding (0.011 m/s^2 RMS off it with the orientation one
+  // period old, 0.02 with the offsets one tick either way).
   Eigen::Vector3d acc = s.imu_acc;
   if (s.setup.com_acceleration == ComAcceleration::Kinematic && s.com_from_imu_known == 3)
     acc += (s.com_from_imu[0] - 2 * s.com_from_imu[1] + s.com_from_imu[2]) / (s.dt * s.dt);
