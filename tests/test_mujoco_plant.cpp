@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "gaitkit/control/estimator.h"
 #include "gaitkit/io/json.h"
@@ -182,6 +183,47 @@ TEST(MujocoPlant, StabilizerMakesTheMeasuredZmpFollowTheCommand) {
   EXPECT_TRUE(without.recovered);
   EXPECT_LT(with.all, 0.8 * without.all);
   EXPECT_LT(with.ss, 0.6 * without.ss);
+}
+
+// A sweep's pushes act on the multibody robot where --push-height says, as a run's push
+// document's height: a one-cell sweep at 0.81 m gives the run's outcome and peak ZMP
+// deviation exactly, and the default (the root body's COM) another one.
+TEST(MujocoPlantCli, SweepPushHeightActsAsARunsPush) {
+  test::TempDir tmp;
+  const std::string sim = test::tool("gait-sim").string();
+  const std::string walk = (test::source_dir() / "data/plans/straight.json").string() + " --robot " +
+                           (test::source_dir() / "data/robots/robot.json").string();
+  const std::string mb = " --plant mujoco --model " + model_path() + " --com-acceleration kinematic --strategy feedback";
+  test::write_file(tmp / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.5},"duration":0.1,)"
+                                      R"("profile":"rectangle","magnitude":250,"direction_deg":0,"height":0.81})");
+  const auto run = test::run(sim + " run " + walk + mb + " --push " + (tmp / "push.json").string() + " -o " +
+                             (tmp / "log.csv").string() + " --summary " + (tmp / "run.json").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const io::Json summary = io::Json::parse(test::read_file(tmp / "run.json"));
+  auto cell = [&](const std::string& extra) {
+    const auto r = test::run(sim + " sweep " + walk + mb + " --impulse 25 --onset 0.35 --direction 0 -q" + extra +
+                             " -o " + (tmp / "map.csv").string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream in(test::read_file(tmp / "map.csv"));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    std::vector<std::string> f;
+    std::stringstream rs(row);
+    for (std::string v; std::getline(rs, v, ',');) f.push_back(v);
+    EXPECT_EQ(header.substr(0, 9), "impulse_n") << header;
+    return f;  // ...,strategy,recovered,fall_time_s,peak_zmp_deviation_m,modified_steps,replans
+  };
+  const auto at_height = cell(" --push-height 0.81"), at_root = cell("");
+  ASSERT_GE(at_height.size(), 14u);
+  ASSERT_GE(at_root.size(), 14u);
+  EXPECT_EQ(at_height[9], summary["recovered"].get<bool>() ? "1" : "0");
+  EXPECT_NEAR(std::stod(at_height[11]), summary["peak_zmp_deviation_m"].get<double>(), 1e-12);
+  EXPECT_NE(at_root[11], at_height[11]) << "the push height changes what the robot does";
+  const auto lipm = test::run(sim + " sweep " + walk + " --impulse 25 --push-height 0.81 -q -o " + (tmp / "lipm.csv").string());
+  EXPECT_EQ(lipm.exit_code, 2);
+  EXPECT_NE(lipm.err.find("--push-height: only with --plant mujoco"), std::string::npos) << lipm.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "lipm.csv"));
 }
 
 TEST(MujocoPlantCli, ModelErrorsExit2) {

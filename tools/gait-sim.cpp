@@ -188,7 +188,7 @@ struct SweepCommand {
   int ref_step = 3;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   bool quiet = false, full_length = false, resume = false, capturability = false;
-  double progress_interval = 10;
+  double progress_interval = 10, push_height = 0;
   int capture_steps = 3;
   CLI::Option* capture_steps_option = nullptr;
 
@@ -199,6 +199,10 @@ struct SweepCommand {
     sweep->add_option("--direction", direction, "directions, degrees from +x towards +y");
     sweep->add_option("--duration", duration, "push durations, s");
     sweep->add_option("--profile", profile, "rectangle or half-sine")->check(CLI::IsMember({"rectangle", "half-sine"}));
+    sweep->add_option("--push-height", push_height,
+                      "m above the soles where the pushes act on the multibody robot (default 0: at its root body's "
+                      "COM), with --plant mujoco")
+        ->check(io::cli::non_negative());
     sweep->add_option("--sweep-lpf", lpf_list, "sweep the LPF cut-off too, rad/s");
     sweep->add_option("--sweep-poles", poles_list, "sweep pole triples 'a,b,c;a,b,c;...'");
     sweep->add_option("--reference-step", ref_step, "onsets are relative to the single support on this step");
@@ -256,6 +260,8 @@ struct SweepCommand {
     if (capture_steps_option->count() > 0 && !capturability)
       throw InputError("--capture-steps: only with --capturability");
     if (capturability) axes.capturability = capture_steps;
+    if (push_height > 0 && c.plant.name != "mujoco") throw InputError("--push-height: only with --plant mujoco");
+    axes.push_height = push_height;
     return axes;
   }
 

@@ -83,13 +83,7 @@ void LipmPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   const Eigen::Vector2d p_sat = polygon_.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
   if (step_.omega() != omega_) step_ = lipm::ExactStep(omega_, dt_);  // (13) over one period
   for (int a = 0; a < 2; ++a) {
-    lipm::Poly zp;
-    const bool saturated = std::abs(p_sat(a) - cmd.p[a]) > 1e-12;
-    if (!saturated && !cmd.held) {
-      zp = cmd.over_period[a];
-    } else {
-      zp.c[0] = p_sat(a);
-    }
+    lipm::Poly zp = realised_zmp(cmd, a, p_sat(a));
     zp.c[0] -= push(a) / (mass_ * omega_ * omega_);
     const lipm::AxisState e = step_(zp, truth_.x[a], truth_.v[a]);
     truth_.x[a] = e.x;

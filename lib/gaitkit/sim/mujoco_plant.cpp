@@ -512,8 +512,7 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   }
   const Eigen::Vector2d momentum = s.opt.momentum_compensation * s.momentum_zmp;
   for (int a = 0; a < 2; ++a) {
-    lipm::Poly zp;
-    if (!cmd.held && std::abs(p_sat(a) - cmd.p[a]) <= 1e-12) zp = cmd.over_period[a]; else zp.c[0] = p_sat(a);
+    lipm::Poly zp = realised_zmp(cmd, a, p_sat(a));
     zp.c[0] += cmd.p_F[a] - momentum(a);  // the estimated push moves the reference with it
     const lipm::AxisState e = s.step(zp, s.xr[a], s.vr[a]);
     s.xr[a] = e.x, s.vr[a] = e.v;

@@ -13,6 +13,7 @@
 //   advance(cmd, F(t)) the period [t, t + dt) under the command and F(t) held
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +46,17 @@ struct ZmpCommand {
   /// true force and ignores it.
   std::array<double, 2> p_F{};
 };
+
+/// The ZMP of one axis a plant realises over the period, given the command saturated to the
+/// support polygon (p_sat): the command's own polynomial when the command lies inside the
+/// support and is not held, else p_sat held over the period.
+inline lipm::Poly realised_zmp(const ZmpCommand& cmd, int axis, double p_sat) {
+  const std::size_t a = std::size_t(axis);
+  if (!cmd.held && std::abs(p_sat - cmd.p[a]) <= 1e-12) return cmd.over_period[a];
+  lipm::Poly held;
+  held.c[0] = p_sat;
+  return held;
+}
 
 class Plant {
  public:

@@ -210,7 +210,7 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
   if (axes.capturability) limits.max_steps = *axes.capturability;
   const unsigned threads = std::max(1u, options.threads);
   // one plant built here (a model compiled once), copied at the start of every unit
-  const std::unique_ptr<Plant> prototype = make_plant(options.plant, robot, walk, base.dt, base.sensors);
+  const std::unique_ptr<Plant> prototype = make_plant(options.plant, robot, walk, base.dt, base.sensors, axes.push_height);
   const std::vector<Unit> units = work_units(axes, base, t_ref, indices, threads);
   std::vector<std::optional<SweepCell>> cells(indices.size());
   std::atomic<std::size_t> next{0}, done{0};

@@ -34,6 +34,10 @@ struct SweepAxes {
   std::vector<Strategy> strategy{Strategy::Combined};
   int reference_step = 3;                  ///< onsets are relative to the SS on this step
   Profile profile = Profile::Rectangle;
+  /// m above the soles where the multibody robot's pushes act (0: at its root body's COM, the
+  /// pelvis); the LIPM plant applies every push at the COG. (Not an axis; part of the identity
+  /// when non-zero.)
+  double push_height = 0;
   /// N_max: every cell also reports capturable_steps, the smallest N <= N_max with which its
   /// push is N-step capturable under the controller's limits (capture/envelope.h; for the
   /// timing strategy with its bounds on the single supports' durations); empty: no

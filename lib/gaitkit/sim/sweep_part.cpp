@@ -48,10 +48,12 @@ io::Json axes_json(const SweepAxes& a) {
   io::Json poles = io::Json::array(), strategies = io::Json::array();
   for (const auto& p : a.poles) poles.push_back(poles_json(p));
   for (Strategy s : a.strategy) strategies.push_back(to_string(s));
-  return {{"impulse_ns", a.impulse},  {"onset_s", a.onset},       {"direction_deg", a.direction_deg},
-          {"duration_s", a.duration}, {"lpf_cutoff_radps", a.lpf_cutoff}, {"poles", poles},
-          {"strategy", strategies},   {"reference_step", a.reference_step}, {"profile", profile_name(a.profile)},
-          {"capturability_max_steps", a.capturability ? io::Json(*a.capturability) : io::Json(nullptr)}};
+  io::Json j = {{"impulse_ns", a.impulse},  {"onset_s", a.onset},       {"direction_deg", a.direction_deg},
+                {"duration_s", a.duration}, {"lpf_cutoff_radps", a.lpf_cutoff}, {"poles", poles},
+                {"strategy", strategies},   {"reference_step", a.reference_step}, {"profile", profile_name(a.profile)},
+                {"capturability_max_steps", a.capturability ? io::Json(*a.capturability) : io::Json(nullptr)}};
+  if (a.push_height != 0) j["push_height_m"] = a.push_height;  // absent at 0: the fingerprints of earlier sweeps hold
+  return j;
 }
 
 [[noreturn]] void fail_at(const std::string& source, std::size_t line, const std::string& what) {
