@@ -563,8 +563,9 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   // the IMU's orientation at the new state, with the encoders it is combined with: the
   // framequat sensor of the forward pass inside mj_step is one period old, and the COG
   // estimate and its second difference (ComAcceleration::Kinematic) took the pelvis's
-  // rotation over that period as COG motion (0.087 m/s^2 RMS with the ankle stabiliser tilting
-  // the body at 1e-3 rad/(N m s), against 0.03 with the orientation of the same state)
+  // rotation over that period as COG motion (0.087 m/s^2 RMS off the true COG acceleration with
+  // the ankle stabiliser tilting the body, 0.008 without it; 0.000 with the orientation of the
+  // same state)
   s.imu_quat = Eigen::Quaterniond(mat3(D->site_xmat + 9 * s.mm.index.imu_site)).normalized();
   if (fc.total.points > 0 && fc.total.force.z() > 0)
     for (int a = 0; a < 2; ++a) truth_.zmp[a] = fc.total.cop(a);

@@ -26,9 +26,9 @@
 //                  1.34 -> 0.31 cm RMS; pushes recovered with feedback alone 10 -> 20 N s.
 //                  Its height is the walk's COG height (com_z of the plan) through a critically
 //                  damped filter of `height_bandwidth` (the plan's ramp is a velocity step);
-//                  Driven also by minus the ZMP shift of the planned motion's angular
-//                  momentum about the COG (momentum_compensation; update_momentum_zmp in the
-//                  .cpp): the LIPM omits it, and the swinging leg moved the measured ZMP 4-5 cm
+//                  Driven also by minus 0.7 times the ZMP shift of the planned motion's
+//                  angular momentum about the COG (momentum_compensation; update_momentum_zmp in
+//                  the .cpp): the LIPM omits it, and the swinging leg moved the measured ZMP 4-5 cm
 //                  ahead of the command at the start of each single support and behind it at
 //                  the end;
 //   stabiliser     the ground-reaction stabiliser of stabilizer.h (foot damping and foot force
