@@ -185,6 +185,31 @@ TEST(MujocoPlant, StabilizerMakesTheMeasuredZmpFollowTheCommand) {
   EXPECT_LT(with.ss, 0.6 * without.ss);
 }
 
+// The stabiliser's admittances are for ankle servos of 30000 N m/rad (gait-robot's export):
+// on a model with servos twice as stiff the plant halves them, so that the moment and force
+// loops keep their bandwidth; on the shipped model they are the documented ones exactly.
+TEST(MujocoPlant, StabilizerGainsFollowTheAnkleServos) {
+  const robot::Robot robot = test::default_robot();
+  const plan::Footsteps walk = test::walk(6);
+  const sim::SensorSetup sensors;
+  const sim::StabilizerGains doc = sim::MujocoPlantOptions::default_stabilizer();
+  const sim::MujocoPlant shipped(robot, model_path(), walk, 1e-3, sensors);
+  EXPECT_EQ(shipped.stabilizer_gains().ankle_admittance, doc.ankle_admittance);
+  EXPECT_EQ(shipped.stabilizer_gains().force_admittance, doc.force_admittance);
+  std::string text = test::read_file(model_path());
+  std::size_t n = 0;
+  for (std::size_t at = text.find("gainprm=\"30000\""); at != std::string::npos; at = text.find("gainprm=\"30000\"", at))
+    text.replace(at, 15, "gainprm=\"60000\""), ++n;
+  for (std::size_t at = text.find("biasprm=\"0 -30000 "); at != std::string::npos; at = text.find("biasprm=\"0 -30000 ", at))
+    text.replace(at, 18, "biasprm=\"0 -60000 ");
+  ASSERT_GT(n, 12u) << "the model's servos";
+  test::TempDir tmp;
+  test::write_file(tmp / "stiff.xml", text);
+  const sim::MujocoPlant stiff(robot, (tmp / "stiff.xml").string(), walk, 1e-3, sensors);
+  EXPECT_DOUBLE_EQ(stiff.stabilizer_gains().ankle_admittance, 0.5 * doc.ankle_admittance);
+  EXPECT_DOUBLE_EQ(stiff.stabilizer_gains().force_admittance, 0.5 * doc.force_admittance);
+}
+
 // A sweep's pushes act on the multibody robot where --push-height says, as a run's push
 // document's height: a one-cell sweep at 0.81 m gives the run's outcome and peak ZMP
 // deviation exactly, and the default (the root body's COM) another one.

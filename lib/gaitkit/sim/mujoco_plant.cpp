@@ -147,7 +147,7 @@ struct MujocoPlant::Impl {
         setup(s),
         noise(s, dt_),
         opt(o),
-        stab(o.stabilizer, dt_) {
+        stab(scaled_to_ankles(mm, o.stabilizer), dt_) {
     const mjModel* M = mm.model.get();
     if (std::abs(M->opt.timestep - dt) > 1e-12)
       throw InputError(mm.source + ": the model's timestep " + std::to_string(M->opt.timestep) +
@@ -166,6 +166,29 @@ struct MujocoPlant::Impl {
       if (leg) dofs.push_back(a.qvel);
       servo.push_back({a.actuator, a.qpos, a.qvel, leg});
     }
+  }
+
+  // The stabiliser's admittances for the model's ankle servos: the stiffness k of the actuator
+  // nearest each sole body (the stiffer side), K_a and K_f scaled by kReferenceServoStiffness / k.
+  static StabilizerGains scaled_to_ankles(const MujocoModel& mm, StabilizerGains g) {
+    const mjModel* M = mm.model.get();
+    double k = 0;
+    for (int sd = 0; sd < 2; ++sd)
+      for (int b = mm.index.sensor_body[sd]; b > mm.index.root_body; b = M->body_parentid[b]) {
+        double kb = 0;
+        for (const auto& [name, a] : mm.index.actuators)
+          if (M->jnt_bodyid[a.joint] == b) kb = std::max(kb, M->actuator_gainprm[a.actuator * mjNGAIN]);
+        if (kb > 0) {
+          k = std::max(k, kb);
+          break;
+        }
+      }
+    if (k > 0) {
+      const double scale = MujocoPlantOptions::kReferenceServoStiffness / k;
+      g.ankle_admittance *= scale;
+      g.force_admittance *= scale;
+    }
+    return g;
   }
 
   const plan::Segment& segment_at(double t) const {
@@ -400,6 +423,7 @@ std::unique_ptr<Plant> MujocoPlant::clone() const {
 }
 
 const mjModel* MujocoPlant::model() const { return impl_->mm.model.get(); }
+const StabilizerGains& MujocoPlant::stabilizer_gains() const { return impl_->stab.gains(); }
 const mjData* MujocoPlant::data() const { return impl_->d.get(); }
 
 void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {

@@ -81,8 +81,13 @@ struct MujocoPlantOptions {
   /// 0.71 / 2.31), while on straight.json 0.7 leaves the measured ZMP as close to the command as
   /// 1.0 (1.53 against 1.52 cm RMS, kinematic acceleration).
   double momentum_compensation = 0.7;
-  StabilizerGains stabilizer = default_stabilizer();  ///< the ground-reaction stabiliser (stabilizer.h)
+  /// The ground-reaction stabiliser (stabilizer.h), its admittances for ankle servos of
+  /// kReferenceServoStiffness: the plant scales K_a and K_f by that over the stiffness of the
+  /// model's ankle servos (the actuators nearest the soles; the stiffer of the two), so that the
+  /// loops keep their bandwidth K_a k on a model with other servos.
+  StabilizerGains stabilizer = default_stabilizer();
   static StabilizerGains default_stabilizer();
+  static constexpr double kReferenceServoStiffness = 30000;  ///< N m/rad, gait-robot's export
 };
 
 class MujocoPlant final : public Plant {
@@ -104,6 +109,8 @@ class MujocoPlant final : public Plant {
 
   const mjModel* model() const;
   const mjData* data() const;
+  /// The stabiliser's gains as it runs them (scaled to the model's ankle servos).
+  const StabilizerGains& stabilizer_gains() const;
 
  private:
   struct Impl;
