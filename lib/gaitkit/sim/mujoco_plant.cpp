@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "gaitkit/io/error.h"
@@ -83,8 +85,7 @@ struct MujocoPlant::Impl {
   // the planned motion's angular momentum about the COG (the IK solutions, update_momentum_zmp)
   std::vector<mjtNum> ik_q_prev;
   Eigen::Vector2d momentum_zmp = Eigen::Vector2d::Zero();  ///< the shift of the last solution
-  Eigen::Vector3d L_prev = Eigen::Vector3d::Zero();
-  int L_known = 0;
+  std::optional<Eigen::Vector3d> L_prev;  ///< of the last solution, once two solutions are known
   // swing state per side
   struct Swing {
     int target = -1;  ///< step being swung to, -1 in contact
@@ -191,6 +192,31 @@ struct MujocoPlant::Impl {
     return g;
   }
 
+  // The feet the walk has on the ground in one segment of the plan, with their support
+  // polygon, soles and F/T sensor positions: built when a period's segment differs from the
+  // last one's, and again after reset() or follow() (a re-plan changes the walk and the plan).
+  struct Support {
+    std::size_t segment = SIZE_MAX;
+    std::array<const plan::Step*, 2> on{};  ///< by robot::index(Side), into *walk
+    Polygon polygon;                        ///< the hull of the soles on the ground
+    std::array<Polygon, 2> sole;            ///< of the feet in `on`
+    std::array<Eigen::Vector3d, 2> sensor{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  };
+  Support support;
+  const Support& support_of(std::size_t si) {
+    if (support.segment == si) return support;
+    const std::vector<int> feet = feet_in_contact(plan->segments()[si], si, walk->steps.size());
+    support.segment = si;
+    support.on = feet_by_side(*walk, feet);
+    support.polygon = support_polygon(robot, *walk, feet);
+    for (std::size_t sd = 0; sd < 2; ++sd)
+      if (support.on[sd]) {
+        support.sole[sd] = sole_polygon(robot, *support.on[sd]);
+        support.sensor[sd] = sensor_position(robot, *support.on[sd]);
+      }
+    return support;
+  }
+
   const plan::Segment& segment_at(double t) const {
     return plan->segments()[plan->segment_at(std::min(t, plan->t_end()))];
   }
@@ -214,7 +240,7 @@ struct MujocoPlant::Impl {
   void foot_targets(double t, std::array<Eigen::Vector3d, 2>& pos, std::array<double, 2>& yaw) {
     const std::size_t si = plan->segment_at(std::min(t, plan->t_end()));
     const plan::Segment& seg = plan->segments()[si];
-    const auto on = feet_by_side(*walk, feet_in_contact(seg, si, walk->steps.size()));
+    const auto& on = support_of(si).on;
     for (int sd = 0; sd < 2; ++sd) {
       Swing& s = swing[std::size_t(sd)];
       if (on[sd]) {
@@ -319,13 +345,12 @@ struct MujocoPlant::Impl {
       mj_comVel(M, D);
       mj_subtreeVel(M, D);
       const Eigen::Vector3d L = vec3(D->subtree_angmom + 3 * mm.index.root_body);
-      if (L_known > 0) {
-        const Eigen::Vector3d dL = (L - L_prev) / dt;
+      if (L_prev) {
+        const Eigen::Vector3d dL = (L - *L_prev) / dt;
         const double mg = M->body_subtreemass[mm.index.root_body] * -M->opt.gravity[2];
         shift = Eigen::Vector2d(-dL.y(), dL.x()) / mg;
       }
       L_prev = L;
-      L_known = 1;
     }
     ik_q_prev.assign(D->qpos, D->qpos + nq);
     momentum_zmp = shift;
@@ -370,7 +395,7 @@ struct MujocoPlant::Impl {
     // leg odometry: relative to the anchor foot while the walk has it on the ground; when it
     // lifts, the other foot becomes the anchor where the kinematics put it
     const std::size_t si = plan->segment_at(std::min(t, plan->t_end()));
-    const auto on = feet_by_side(*walk, feet_in_contact(plan->segments()[si], si, walk->steps.size()));
+    const auto& on = support_of(si).on;
     auto site = [&](int side) { return vec3(E->site_xpos + 3 * foot_site[side]); };
     if (!on[std::size_t(anchor)]) {
       const int other = 1 - anchor;
@@ -435,8 +460,9 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   s.k = 0;
   s.swing = {};
   s.stab.reset();
+  s.support = {};
   s.ik_q_prev.clear();
-  s.L_known = 0;
+  s.L_prev.reset();
   s.momentum_zmp.setZero();
   reset_to_init(M, s.d.get(), s.mm.index);
   reset_to_init(M, s.ik.get(), s.mm.index);
@@ -468,6 +494,7 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
 void MujocoPlant::follow(const plan::Footsteps& walk, const plan::Plan& plan) {
   impl_->walk = &walk;
   impl_->plan = &plan;
+  impl_->support = {};
   // a swing starts again from where the foot is only when its step moved (a copy of the
   // plant told to follow an equal walk keeps its swing)
   for (auto& s : impl_->swing)
@@ -522,9 +549,8 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   // the ZMP the robot can realise: the command saturated to the support polygon of the feet
   // the walk has on the ground (as the LIPM plant realises it); a reference decelerated by a
   // ZMP beyond the toe would build a lag the COG tracking then pulls in with the foot tipping
-  const std::vector<int> feet = feet_in_contact(seg, si, s.walk->steps.size());
-  const Polygon support = support_polygon(s.robot, *s.walk, feet);
-  const Eigen::Vector2d p_sat = support.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
+  const Impl::Support& support = s.support_of(si);
+  const Eigen::Vector2d p_sat = support.polygon.project(Eigen::Vector2d(cmd.p[0], cmd.p[1]));
   // the reference anchored on the robot's estimated state with the time constant
   // reference_anchor / omega (see MujocoPlantOptions)
   if (s.opt.reference_anchor > 0) {
@@ -547,17 +573,10 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   s.foot_targets(t1, foot, yaw);
   // the ground-reaction stabiliser: the measured ZMP made to follow p_sat (stabilizer.h)
   {
-    const auto on = feet_by_side(*s.walk, feet);
-    std::array<Polygon, 2> sole;
+    const Impl::Support& sup = s.support_of(si);  // foot_targets may have looked up the next segment
     std::array<const Polygon*, 2> soles{};
-    std::array<Eigen::Vector3d, 2> sensor{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    for (std::size_t sd = 0; sd < 2; ++sd)
-      if (on[sd]) {
-        sole[sd] = sole_polygon(s.robot, *on[sd]);
-        soles[sd] = &sole[sd];
-        sensor[sd] = sensor_position(s.robot, *on[sd]);
-      }
-    s.stab.update(p_sat, soles, sensor, {readings_.right, readings_.left}, seg.spec.zmp_start.z());
+    for (std::size_t sd = 0; sd < 2; ++sd) soles[sd] = sup.on[sd] ? &sup.sole[sd] : nullptr;
+    s.stab.update(p_sat, soles, sup.sensor, {readings_.right, readings_.left}, seg.spec.zmp_start.z());
     for (int sd = 0; sd < 2; ++sd) foot[std::size_t(sd)].z() += s.stab.height_offset(sd);
   }
   // COG tracking: the IK target leads the reference by the gain times the robot's lag behind
