@@ -48,9 +48,11 @@ int main(int argc, char** argv) {
     CLI::App app{
         "gait-react: modified footsteps and trajectory after a disturbance.\n\n"
         "Examples:\n"
-        "  # foot placement by the QP (21) for the current state of a single/double start, x re-planned (with y\n"
-        "  # too, the COG at rest over the last foot pulls the last two feet together: their soles overlap)\n"
+        "  # foot placement by the QP (21) for the current state of a single/double start, x re-planned\n"
         "  gait-react data/plans/single-start.json --weights 1,1,2,4 --axes x -o moved.json --trajectory traj.csv\n"
+        "  # both axes: the COG at rest over the last foot pulls the last two feet together, and the step\n"
+        "  # limits hold them apart (\"step_limits\" of \"reaction\"; --no-step-limits: their soles overlap)\n"
+        "  gait-react data/plans/single-start.json --robot data/robots/robot.json -o both.json\n"
         "  # immediate modification of step 4 at t = 2.5 s (Fig. 2)\n"
         "  gait-react data/plans/straight.json --at 2.5 --change 4:x=0.7,y=0.12 --trajectory traj.csv -o changed.json\n"
         "  # a push: ZMP disturbance, selector, reactive step on the next 3 steps\n"
@@ -60,6 +62,9 @@ int main(int argc, char** argv) {
         "Feasibility: the new walk's ZMP is checked against the soles (of --robot, else a default 0.24 x 0.14 m\n"
         "sole), its steps for crossing, overlapping soles and (with --max-step or the robot's max_step) reach;\n"
         "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"
+        "Step limits: the moved steps keep the kinematic step limits of --robot (else of the default sole) as\n"
+        "constraints of the QP: no crossing, no overlapping soles, max step length and width (robot document:\n"
+        "min_step_width, max_step_length, max_step_width, max_step). When no placement meets them, exit 3.\n"
         "(With --method preview the ZMP checked is the analytic solution's, not the preview controller's.)\n"};
     io::cli::setup(app, "gait-react");
     std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
@@ -86,12 +91,13 @@ int main(int argc, char** argv) {
     app.add_option("--window", window, "free steps of the reactive window (--push)")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
     std::optional<double> max_step;
-    bool strict = false, timing = false;
+    bool strict = false, timing = false, no_step_limits = false;
     double lock = 0.2;
     react::TimingLimits limits;
     app.add_option("--max-step", max_step, "reach checked: longest step, m (default: the robot's max_step)")
         ->check(io::cli::positive());
     app.add_flag("--strict", strict, "an infeasible result is an error (exit 3, no output)");
+    app.add_flag("--no-step-limits", no_step_limits, "the paper's QP: moved steps may cross or overlap the stance foot");
     app.add_option("--lock", lock, "--push: steps landing sooner than this after --at keep their position, s (gait-sim's)")
         ->check(io::cli::non_negative());
     app.add_flag("--timing", timing,
@@ -118,6 +124,12 @@ int main(int argc, char** argv) {
     const plan::Footsteps& steps = source.walk;
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
+    if (rob && max_step) rob->max_step = *max_step;  // the reach checked and kept
+    if (!no_step_limits) {
+      robot::Robot limits_of = rob ? *rob : sim::default_sole_robot();
+      if (max_step) limits_of.max_step = *max_step;
+      popt.limits = react::step_limits(limits_of);
+    }
     const sim::FeasibilityOptions fopt = sim::feasibility_options(rob ? &*rob : nullptr, robot_file, max_step);
     io::Json doc;
     std::unique_ptr<io::OutputFile> traj;

@@ -15,6 +15,7 @@
 #include "gaitkit/io/interrupt.h"
 #include "gaitkit/io/output.h"
 #include "gaitkit/io/progress.h"
+#include "gaitkit/io/warning.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/react/timing_flags.h"
@@ -32,12 +33,20 @@ control::Poles parse_poles(const std::string& text) {
   return io::for_flag("--poles", [&] { return sim::parse_poles(text); });
 }
 
+// One warning for the cells whose executed walk is infeasible (their outcome says so).
+void warn_infeasible_cells(const std::vector<sim::SweepCell>& cells) {
+  const auto n = std::count_if(cells.begin(), cells.end(), [](const auto& c) { return c.outcome == sim::Outcome::Infeasible; });
+  if (n > 0)
+    io::warn(std::to_string(n) + " of " + std::to_string(cells.size()) +
+             " cells executed an infeasible walk (outcome infeasible: crossing, overlapping soles, reach or step limits)");
+}
+
 struct Common {
   std::string walk, robot;
   double dt = 0.001, lpf = 20, lock = 0.2, fall = 0.25, settle = 1.0, force_std = 0, torque_std = 0, imu_std = 0;
   double imu_bias = 0, force_delay = 0, imu_delay = 0;
   std::string poles, strategy = "combined", com_acceleration = "imu";
-  bool limit = false;
+  bool limit = false, no_step_limits = false;
   double max_dev = 0.25;
   react::TimingLimits timing;
   int window = 3;
@@ -57,6 +66,9 @@ struct Common {
     app->add_option("--lock", lock, "swing-foot lock before landing, s")->check(non_negative());
     app->add_option("--max-deviation", max_dev, "bound on step modifications per axis, m (0: the steps cannot move)")
         ->check(non_negative());
+    app->add_flag("--no-step-limits", no_step_limits,
+                  "reactive steps without the robot's kinematic step limits (the paper's QP: a step may cross or overlap "
+                  "the stance foot, and the run's outcome is then infeasible)");
     react::add_timing_flags(app, timing);
     app->add_option("--window", window, "free steps of the reactive window")
         ->check(io::cli::integer_at_least(2, "the QP needs at least two free steps"));
@@ -92,6 +104,7 @@ struct Common {
     c.lpf_cutoff = lpf;
     c.lock = lock;
     c.max_deviation = max_dev;  // 0: no step may move
+    c.step_limits = !no_step_limits;
     c.window = window;
     react::check_timing_flags(timing);
     c.timing = timing;
@@ -117,7 +130,7 @@ struct RunCommand {
     app->add_option("--push", push_file, "push (gaitkit.push/1, simulation form)");
     app->add_option("-o,--output", log_out, "log CSV (a sidecar LOG.meta.json is written beside it)");
     app->add_option("--summary", summary_out, "summary JSON, or - for stdout (default when no log goes there)");
-    app->add_option("--max-step", max_step, "reach checked: longest step, m (default: the robot's max_step)")
+    app->add_option("--max-step", max_step, "reach: longest step, m, checked and kept by the reactive steps (default: the robot's max_step)")
         ->check(io::cli::positive());
     app->add_flag("--strict", strict, "an infeasible walk (before or after the reactive steps) is an error: exit 3");
   }
@@ -128,7 +141,8 @@ struct RunCommand {
                       {{"WALK", c.walk}, {"--robot", c.robot}, {"--push", push_file}, {"--model", c.plant.model}});
     const plan::FootstepsDocument doc = plan::load_footsteps_document(c.walk);
     const plan::Footsteps& walk = doc.walk;
-    const robot::Robot robot = robot::load_robot(c.robot);
+    robot::Robot robot = robot::load_robot(c.robot);
+    if (max_step) robot.max_step = *max_step;  // the reach checked and kept by the reactive steps
     sim::SimConfig cfg = c.config();
     cfg.strategy = io::for_flag("--strategy", [&] { return sim::strategy_from_string(c.strategy); });
     // the walk as given (its ideal ZMP on the robot's soles), before anything is written
@@ -153,9 +167,8 @@ struct RunCommand {
     const sim::SimResult res =
         loop.run(*body, push, csv ? sim::TickSink([&](const sim::Tick& t) { sim::write_log_row(*csv, t); }) : sim::TickSink());
     if (!res.modified_steps.empty()) {  // the steps the reactive stepping moved (its ZMP is the plant's, saturated)
-      sim::FeasibilityOptions after = fopt;
-      after.context = "after the reactive steps";
-      const sim::Feasibility moved = sim::check_feasibility(res.final_walk, nullptr, after);
+      sim::Feasibility moved = feasibility;
+      moved.violations = res.step_violations;  // the closed loop's check of the executed walk
       sim::report_feasibility(moved, strict);
       feasibility.violations.insert(feasibility.violations.end(), moved.violations.begin(), moved.violations.end());
     }
@@ -318,6 +331,7 @@ struct SweepCommand {
       }
       return io::exit_status_for_signal(sig);  // (the output's temporary file goes with `out`)
     }
+    warn_infeasible_cells(part.rows);
     if (sharded)
       sim::write_sweep_part(part, out);
     else
@@ -343,6 +357,7 @@ struct MergeCommand {
     std::vector<sim::SweepPart> loaded;
     for (const auto& p : parts) loaded.push_back(sim::load_sweep_part(p));
     const std::vector<sim::SweepCell> cells = sim::merge_sweep_parts(loaded);
+    warn_infeasible_cells(cells);
     io::OutputFile out(map_out);
     sim::write_sweep_csv(cells, out, loaded.front().columns);
     out.commit();

@@ -45,7 +45,7 @@ ReplaySetup replay_setup(const fit::Log& log, const io::Document* sidecar, const
   sim::SimConfig& c = s.cfg;
   c.dt = fit::time_steps(log[fit::Sig::time]).dt[0];
   for (const char* k : {"dt_s", "lpf_cutoff_radps", "poles", "strategy", "lock_s", "window", "max_deviation_m",
-                        "replan_period_s", "shift_selector", "support_margin_m"})
+                        "replan_period_s", "shift_selector", "support_margin_m", "step_limits"})
     s.from[k] = "default";
   s.from["dt_s"] = "log rows";
   if (sidecar) {
@@ -80,6 +80,9 @@ ReplaySetup replay_setup(const fit::Log& log, const io::Document* sidecar, const
         s.from["max_deviation_m"] = "sidecar";
       }
       if (k.has("shift_selector")) c.shift_selector = k["shift_selector"].boolean(), s.from["shift_selector"] = "sidecar";
+      // (a sidecar without the key is from before the limits: its runs had none)
+      c.step_limits = k.has("step_limits") && k["step_limits"].boolean();
+      s.from["step_limits"] = "sidecar";
     }
   }
   auto option = [&](const char* key, const auto& value, auto& target) {

@@ -136,6 +136,8 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
   // the column of M of the free foot owning boundary b (-1: a fixed boundary)
   auto column_of = [&](std::size_t b) { return owner_[b] >= 0 ? column_[std::size_t(owner_[b])] : -1; };
   const int last = n - 1;
+  std::array<Eigen::Vector2d, 2> bp0{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  std::array<double, 2> xcs{0, 0};
   for (int a = 0; a < 2; ++a) {
     if (!opt.axes[std::size_t(a)]) {
       out.axis[std::size_t(a)].reset();
@@ -158,6 +160,8 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     }
     ap.problem.M(0, last) -= 1.0;
     const Eigen::Vector2d N = Eigen::Vector2d(xc, 0.0) - ch.A_hat * X1[std::size_t(a)] - BP0;
+    bp0[std::size_t(a)] = BP0;
+    xcs[std::size_t(a)] = xc;
 
     ap.scaling = L;
     for (int i = 0; i < n; ++i) {
@@ -175,12 +179,138 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
       ap.solution = solve_bounded_qp(ap.problem);
     else
       solve_equality_qp(ap.problem, ap.solution);
+  }
+  if (opt.limits) {
+    constrain(f, opt, out);
+  } else {
+    out.constraints.rows.clear();
+    out.constraints.active.clear();
+    out.constraints.multiplier.clear();
+    out.constraints.coupled = false;
+  }
+  for (int a = 0; a < 2; ++a) {
+    if (!out.axis[std::size_t(a)]) continue;
+    AxisPlacement& ap = *out.axis[std::size_t(a)];
     for (int i = 0; i < n; ++i) out.result.steps[std::size_t(first + i)].position(a) = ap.solution.x(i);
     // terminal residual through (14) in unscaled units: X(T_{m+1}) = Ahat X1 + Bhat P
-    Eigen::Vector2d XT = ch.A_hat * X1[std::size_t(a)] + BP0;
+    const Eigen::Vector2d& BP0 = bp0[std::size_t(a)];
+    const double xc = xcs[std::size_t(a)];
+    Eigen::Vector2d XT = ch.A_hat * X1[std::size_t(a)];
+    XT += BP0;
     for (std::size_t b = 0; b < nb; ++b)
       if (const int col = column_of(b); col >= 0) XT += ch.B_hat.col(Eigen::Index(2 * b)) * ap.solution.x(col);
     ap.terminal_residual = XT - Eigen::Vector2d(ap.solution.x(last) + xc, 0.0);
+  }
+}
+
+namespace {
+
+// The position of document step k that the limits see, given the free steps' solution x
+// (per axis) or the document.
+Eigen::Vector2d limited_position(const plan::Footsteps& f, const PlacementOptions& opt, const std::vector<int>& column,
+                                 const std::array<std::optional<AxisPlacement>, 2>& axis, int k) {
+  Eigen::Vector2d p = f.steps[std::size_t(k)].position.head<2>();
+  if (const int c = column[std::size_t(k)]; c >= 0)
+    for (int a = 0; a < 2; ++a)
+      if (axis[std::size_t(a)]) p(a) = axis[std::size_t(a)]->solution.x(c);
+  if (std::size_t(k) < opt.offsets.size()) p += opt.offsets[std::size_t(k)];
+  return p;
+}
+
+constexpr double kRowTolerance = 1e-9;  ///< m: a per-axis solution this close to a row meets it
+
+}  // namespace
+
+void Replanner::constrain(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out) {
+  StepConstraints& sc = out.constraints;
+  sc.rows.clear();
+  sc.coupled = false;
+  const int n = int(out.free_steps.size());
+  // a free step the QP may still move (not pinned by lo == hi on every axis it re-plans)
+  auto movable = [&](int k) {
+    const int c = column_[std::size_t(k)];
+    if (c < 0) return false;
+    for (int a = 0; a < 2; ++a) {
+      const auto& ax = out.axis[std::size_t(a)];
+      if (ax && !(ax->problem.lo.size() && ax->problem.lo(c) == ax->problem.hi(c))) return true;
+    }
+    return false;
+  };
+  for (int k = 1; k < int(f.steps.size()); ++k)
+    if (movable(k) || movable(k - 1)) append_step_rows(*opt.limits, f, k, sc.rows);
+  const std::size_t nr = sc.rows.size();
+  double worst = 0;
+  for (const StepRow& r : sc.rows)
+    worst = std::max(worst, row_violation(r, limited_position(f, opt, column_, out.axis, r.step - 1),
+                                          limited_position(f, opt, column_, out.axis, r.step)));
+  sc.active.assign(nr, Active::None);
+  sc.multiplier.assign(nr, 0.0);
+  if (worst <= kRowTolerance) return;  // the per-axis solution is the answer
+  // One QP over z = [x of the free steps; y of the free steps].
+  QpProblem& J = joint_;
+  int me = 0;
+  for (const auto& ax : out.axis) me += ax ? int(ax->problem.M.rows()) : 0;
+  J.x_ref.resize(2 * n);
+  J.q.resize(2 * n);
+  J.lo.resize(2 * n);
+  J.hi.resize(2 * n);
+  J.M.setZero(me, 2 * n);
+  J.N.resize(me);
+  int row = 0;
+  for (int a = 0; a < 2; ++a) {
+    const auto& ax = out.axis[std::size_t(a)];
+    for (int i = 0; i < n; ++i) {
+      const double x0 = ax ? ax->problem.x_ref(i) : f.steps[std::size_t(out.free_steps[std::size_t(i)])].position(a);
+      J.x_ref(a * n + i) = x0;
+      J.q(a * n + i) = weights_[std::size_t(i)];
+      const bool bounded = ax && ax->problem.lo.size();
+      J.lo(a * n + i) = !ax ? x0 : bounded ? ax->problem.lo(i) : -INFINITY;  // an axis not re-planned stays
+      J.hi(a * n + i) = !ax ? x0 : bounded ? ax->problem.hi(i) : INFINITY;
+    }
+    if (!ax) continue;
+    const Eigen::Index rows = ax->problem.M.rows();
+    J.M.block(row, a * n, rows, n) = ax->problem.M;
+    J.N.segment(row, rows) = ax->problem.N;
+    row += int(rows);
+  }
+  J.G.setZero(Eigen::Index(nr), 2 * n);
+  J.g_lo.resize(Eigen::Index(nr));
+  J.g_hi.resize(Eigen::Index(nr));
+  for (std::size_t j = 0; j < nr; ++j) {
+    const StepRow& r = sc.rows[j];
+    double constant = 0;  // n . (fixed positions and offsets)
+    for (const auto& [k, sign] : {std::pair{r.step, 1.0}, std::pair{r.step - 1, -1.0}}) {
+      if (const int c = column_[std::size_t(k)]; c >= 0) {
+        J.G(Eigen::Index(j), c) += sign * r.n.x();
+        J.G(Eigen::Index(j), n + c) += sign * r.n.y();
+      } else {
+        constant += sign * r.n.dot(f.steps[std::size_t(k)].position.head<2>());
+      }
+      if (std::size_t(k) < opt.offsets.size()) constant += sign * r.n.dot(opt.offsets[std::size_t(k)]);
+    }
+    J.g_lo(Eigen::Index(j)) = r.lo - constant;
+    J.g_hi(Eigen::Index(j)) = r.hi - constant;
+  }
+  solve_qp(J, qp_workspace_, joint_solution_);
+  const QpSolution& js = joint_solution_;
+  row = 0;
+  for (int a = 0; a < 2; ++a) {
+    auto& ax = out.axis[std::size_t(a)];
+    if (!ax) continue;
+    QpSolution& s = ax->solution;
+    const Eigen::Index rows = ax->problem.M.rows();
+    s.x = js.x.segment(a * n, n);
+    s.lambda = js.lambda.segment(row, rows);
+    s.mu = js.mu.segment(a * n, n);
+    s.active.assign(js.active.begin() + a * n, js.active.begin() + (a + 1) * n);
+    s.iterations = js.iterations;
+    s.equality_residual = (ax->problem.M * s.x - ax->problem.N).cwiseAbs().maxCoeff();
+    row += int(rows);
+  }
+  sc.coupled = true;
+  for (std::size_t j = 0; j < nr; ++j) {
+    sc.active[j] = js.row_active[j];
+    sc.multiplier[j] = js.row_mu(Eigen::Index(j));
   }
 }
 
@@ -213,6 +343,20 @@ io::Json placement_to_json(const Placement& p, const plan::Footsteps& reference)
     ax["bounded"] = ap.bounded;
     ax["iterations"] = ap.solution.iterations;
     j["axes"][names[a]] = ax;
+  }
+  if (!p.constraints.rows.empty() || p.constraints.coupled) {
+    // the step-limit rows the solution holds on (the others are met with room to spare)
+    io::Json active = io::Json::array();
+    for (std::size_t r = 0; r < p.constraints.rows.size(); ++r) {
+      if (p.constraints.active[r] == Active::None) continue;
+      const StepRow& row = p.constraints.rows[r];
+      active.push_back({{"steps", {row.step - 1, row.step}},
+                        {"kind", to_string(row.kind)},
+                        {"bound", p.constraints.active[r] == Active::Lower ? "lower" : "upper"},
+                        {"value_m", p.constraints.active[r] == Active::Lower ? row.lo : row.hi},
+                        {"multiplier", p.constraints.multiplier[r]}});
+    }
+    j["step_limits"] = {{"rows", p.constraints.rows.size()}, {"coupled", p.constraints.coupled}, {"active", active}};
   }
   return j;
 }

@@ -22,6 +22,7 @@
 #include "gaitkit/plan/layout.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/qp.h"
+#include "gaitkit/react/step_limits.h"
 
 namespace gaitkit::react {
 
@@ -34,6 +35,14 @@ struct PlacementOptions {
   std::array<bool, 2> axes{true, true};  ///< which of x, y are re-planned (z never changes)
   std::optional<double> max_deviation;   ///< |x_f - x_ref| <= d on every free step and axis
   bool use_document_bounds = true;       ///< per-step "bounds" of the document
+  /// Kinematic step limits (step_limits.h) on the moved steps: rows of the QP coupling x
+  /// and y (in the frame of the step before). Solved per axis first: when that solution
+  /// meets every row it is the answer (bit for bit the unconstrained one); otherwise one
+  /// QP over both axes (solve_qp). Rows whose steps are all fixed or pinned are left out.
+  std::optional<StepLimits> limits;
+  /// Per document step: the limits apply to position + offset (the walk the document's
+  /// placement is added to; empty: zero).
+  std::vector<Eigen::Vector2d> offsets;
 };
 
 /// The InputError of PlacementOptions::weights that do not fit the free steps (count, or a
@@ -51,9 +60,18 @@ struct AxisPlacement {
   bool bounded = false;
 };
 
+/// The step-limit rows of a placement and what the solution does with them.
+struct StepConstraints {
+  std::vector<StepRow> rows;       ///< document step indices
+  std::vector<Active> active;      ///< per row, at the solution
+  std::vector<double> multiplier;  ///< per row (>= 0 on the active side)
+  bool coupled = false;            ///< the per-axis solution broke a row: solved over both axes
+};
+
 struct Placement {
   std::vector<int> free_steps;                   ///< indices into footsteps.steps
   std::array<std::optional<AxisPlacement>, 2> axis;
+  StepConstraints constraints;                   ///< with PlacementOptions::limits
   Terminal terminal = Terminal::Foot;
   plan::Footsteps result;  ///< the document with the free steps moved
 };
@@ -81,6 +99,11 @@ class Replanner {
   lipm::Chain chain_;
   std::vector<int> owner_, column_;
   std::vector<double> weights_;
+  QpProblem joint_;  ///< both axes, with the step-limit rows
+  QpWorkspace qp_workspace_;
+  QpSolution joint_solution_;
+  std::vector<Eigen::Vector2d> constants_;  ///< per row of joint_.G: lo, hi shifts
+  void constrain(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out);
 };
 
 /// The "reaction" block: free indices, reference and new positions, deltas, Lagrange

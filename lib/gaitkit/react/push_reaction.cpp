@@ -139,6 +139,7 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
     PlacementOptions unbounded = popt;
     unbounded.max_deviation.reset();
     unbounded.use_document_bounds = false;
+    unbounded.limits.reset();
     const plan::Footsteps win0 = cut_window(walk, plan, t, undisturbed, opt.window, &r.window_steps);
     const Placement base = place_footsteps(win0, unbounded);
     // Window consistent with the ideal state: its steps at the undisturbed solution; the
@@ -164,6 +165,10 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
       }
     }
     popt.use_document_bounds = true;
+    // the limits hold on the walk's steps: window step i ends at walk + (moved - base)
+    popt.offsets.resize(r.window_steps.size());
+    for (std::size_t i = 0; i < r.window_steps.size(); ++i)
+      popt.offsets[i] = walk.steps[std::size_t(r.window_steps[i])].position.head<2>() - win.steps[i].position.head<2>();
     const Placement moved = place_footsteps(win, popt);
     const int nw = int(r.window_steps.size());
     const auto free = free_steps(win);

@@ -60,6 +60,7 @@ struct PushReaction {
   plan::Footsteps walk;                 ///< the modified walk
   plan::Plan trajectory;                ///< original before t, re-planned after
   std::optional<TimingChange> timing;   ///< the timing strategy's choice (sim/timed_step.h), when asked
+  double share = 1.0;                   ///< the share of the shift the step took (sim/reach.h: < 1 when limited)
 };
 
 /// InputError unless a reactive step can start at t: inside the walk (check_inside_walk)

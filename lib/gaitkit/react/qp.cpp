@@ -260,9 +260,17 @@ QpSolution solve_bounded_qp(const QpProblem& p) {
 }
 
 double kkt_violation(const QpProblem& p, const QpSolution& s) {
-  const int n = int(p.x_ref.size());
+  const int n = int(p.x_ref.size()), mg = int(p.G.rows());
   Eigen::VectorXd g = p.q.cwiseProduct(s.x - p.x_ref) + p.M.transpose() * s.lambda;
   double v = (p.M * s.x - p.N).cwiseAbs().maxCoeff();
+  for (int j = 0; j < mg; ++j) {
+    const double gx = p.G.row(j).dot(s.x);
+    v = std::max({v, gx - p.g_hi(j), p.g_lo(j) - gx});
+    if (s.row_active.empty() || s.row_active[std::size_t(j)] == Active::None) continue;
+    const bool upper = s.row_active[std::size_t(j)] == Active::Upper;
+    g += (upper ? 1.0 : -1.0) * s.row_mu(j) * p.G.row(j).transpose();
+    v = std::max({v, std::abs(gx - (upper ? p.g_hi(j) : p.g_lo(j))), -s.row_mu(j)});
+  }
   for (int i = 0; i < n; ++i) {
     double r = g(i);
     if (s.active[i] == Active::Upper) r += s.mu(i), v = std::max(v, std::abs(s.x(i) - hi_of(p, i)));
@@ -271,6 +279,232 @@ double kkt_violation(const QpProblem& p, const QpSolution& s) {
     v = std::max({v, s.x(i) - hi_of(p, i), lo_of(p, i) - s.x(i)});
   }
   return v;
+}
+
+}  // namespace gaitkit::react
+
+namespace gaitkit::react {
+
+namespace {
+
+// The columns of the dual active-set method: a.x >= b, or a.x = b for the fixed kinds.
+enum ColumnKind : int { kEquality, kBoundLower, kBoundUpper, kBoundFixed, kRowLower, kRowUpper, kRowFixed };
+bool is_fixed(int k) { return k == kEquality || k == kBoundFixed || k == kRowFixed; }
+
+// Appends column `col` of C to the orthonormal basis of the first k active columns (classical
+// Gram-Schmidt, twice); false when it depends on them.
+bool extend_basis(QpWorkspace& w, int k, int col) {
+  const auto c = w.C.col(col);
+  auto q = w.Qb.col(k);
+  q = c;
+  auto rk = w.Rb.col(k);
+  rk.setZero();
+  for (int pass = 0; pass < 2; ++pass)
+    for (int j = 0; j < k; ++j) {
+      const double h = w.Qb.col(j).dot(q);
+      rk(j) += h;
+      q -= h * w.Qb.col(j);
+    }
+  const double nrm = q.norm();
+  if (!(nrm > 1e-12 * w.cn(col))) return false;
+  q /= nrm;
+  rk(k) = nrm;
+  return true;
+}
+
+void rebuild_basis(QpWorkspace& w) {
+  for (std::size_t j = 0; j < w.active.size(); ++j) extend_basis(w, int(j), w.active[j]);
+}
+
+// R y = b for the leading k x k upper-triangular block, in place.
+void back_substitute(const QpWorkspace& w, int k, Eigen::VectorXd& y) {
+  for (int i = k - 1; i >= 0; --i) {
+    double v = y(i);
+    for (int j = i + 1; j < k; ++j) v -= w.Rb(i, j) * y(j);
+    y(i) = v / w.Rb(i, i);
+  }
+}
+
+void drop_active(QpWorkspace& w, int l) {
+  const int k = int(w.active.size());
+  w.in_active[std::size_t(w.active[std::size_t(l)])] = 0;
+  for (int j = l; j + 1 < k; ++j) w.mu(j) = w.mu(j + 1);
+  w.active.erase(w.active.begin() + l);
+  rebuild_basis(w);
+}
+
+// Column m: sign a . x >= sign b (a any vector expression; no temporary).
+template <class A>
+void add_column(QpWorkspace& w, int& m, int kind, int index, const A& a, double sign, double b,
+                const Eigen::VectorXd& x_ref) {
+  w.C.col(m) = sign * a.cwiseProduct(w.dinv);
+  w.beta(m) = sign * (b - a.dot(x_ref));
+  w.cn(m) = w.C.col(m).norm();
+  w.kind[std::size_t(m)] = kind;
+  w.index[std::size_t(m)] = index;
+  ++m;
+}
+
+}  // namespace
+
+QpSolution solve_qp(const QpProblem& p) {
+  QpWorkspace w;
+  QpSolution s;
+  solve_qp(p, w, s);
+  return s;
+}
+
+void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
+  check_shapes(p);
+  const int n = int(p.x_ref.size()), me = int(p.M.rows()), mg = int(p.G.rows());
+  if ((mg > 0 && p.G.cols() != n) || p.g_lo.size() != mg || p.g_hi.size() != mg)
+    throw std::invalid_argument("QP: inconsistent inequality rows");
+  // a.x >= b in x becomes c.u >= beta in u = Q^{1/2} (x - x_ref): c = Q^{-1/2} a, beta = b - a.x_ref
+  int m = me;
+  for (int i = 0; i < n; ++i) m += (lo_of(p, i) == hi_of(p, i)) ? 1 : int(std::isfinite(lo_of(p, i))) + int(std::isfinite(hi_of(p, i)));
+  for (int j = 0; j < mg; ++j)
+    m += (p.g_lo(j) == p.g_hi(j)) ? 1 : int(std::isfinite(p.g_lo(j))) + int(std::isfinite(p.g_hi(j)));
+  w.dinv = p.q.cwiseSqrt().cwiseInverse();
+  w.C.resize(n, m);
+  w.beta.resize(m);
+  w.cn.resize(m);
+  w.kind.resize(std::size_t(m));
+  w.index.resize(std::size_t(m));
+  w.in_active.assign(std::size_t(m), 0);
+  int col = 0;
+  for (int k = 0; k < me; ++k) add_column(w, col, kEquality, k, p.M.row(k).transpose(), 1.0, p.N(k), p.x_ref);
+  w.z.setZero(n);  // e_i
+  for (int i = 0; i < n; ++i) {
+    const double lo = lo_of(p, i), hi = hi_of(p, i);
+    w.z(i) = 1;
+    if (lo == hi) {
+      add_column(w, col, kBoundFixed, i, w.z, 1.0, lo, p.x_ref);
+    } else {
+      if (std::isfinite(lo)) add_column(w, col, kBoundLower, i, w.z, 1.0, lo, p.x_ref);
+      if (std::isfinite(hi)) add_column(w, col, kBoundUpper, i, w.z, -1.0, hi, p.x_ref);
+    }
+    w.z(i) = 0;
+  }
+  for (int j = 0; j < mg; ++j) {
+    const auto g = p.G.row(j).transpose();
+    if (p.g_lo(j) == p.g_hi(j)) {
+      add_column(w, col, kRowFixed, j, g, 1.0, p.g_lo(j), p.x_ref);
+    } else {
+      if (std::isfinite(p.g_lo(j))) add_column(w, col, kRowLower, j, g, 1.0, p.g_lo(j), p.x_ref);
+      if (std::isfinite(p.g_hi(j))) add_column(w, col, kRowUpper, j, g, -1.0, p.g_hi(j), p.x_ref);
+    }
+  }
+  w.Qb.resize(n, n);
+  w.Rb.resize(n, n);
+  w.u.setZero(n);
+  w.w.resize(n);
+  w.r.resize(n);
+  w.mu.setZero(n);
+  w.active.clear();
+  w.active.reserve(std::size_t(n));
+  // The fixed columns first: u is the minimum-norm point of c_i.u = beta_i (u = Q y with
+  // R^T y = beta_A), their multipliers from R mu = y.
+  for (int c = 0; c < m; ++c) {
+    if (!is_fixed(w.kind[std::size_t(c)])) continue;
+    const int k = int(w.active.size());
+    if (k >= n || !extend_basis(w, k, c)) {
+      if (w.kind[std::size_t(c)] == kEquality) throw_singular("foot-placement QP");
+      // a fixed variable or row that depends on the other fixed ones: consistent, or no solution
+      w.r.head(k) = w.Qb.leftCols(k).transpose() * w.C.col(c);
+      back_substitute(w, k, w.r);
+      if (std::abs(w.r.head(k).dot(w.beta(w.active)) - w.beta(c)) > 1e-9 * (1 + std::abs(w.beta(c))))
+        throw NumericalError("infeasible step constraints: the fixed steps and rows contradict each other");
+      continue;
+    }
+    w.active.push_back(c);
+    w.in_active[std::size_t(c)] = 1;
+  }
+  {
+    const int k = int(w.active.size());
+    for (int i = 0; i < k; ++i) {  // forward substitution R^T y = beta_A
+      double v = w.beta(w.active[std::size_t(i)]);
+      for (int j = 0; j < i; ++j) v -= w.Rb(j, i) * w.w(j);
+      w.w(i) = v / w.Rb(i, i);
+    }
+    w.u = w.Qb.leftCols(k) * w.w.head(k);
+    w.mu.head(k) = w.w.head(k);
+    back_substitute(w, k, w.mu);
+  }
+  const int max_iterations = 10 * (m + n) + 100;
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    // the most violated inequality (distance in u space)
+    int pc = -1;
+    double worst = 0;
+    const double un = w.u.norm();
+    for (int c = 0; c < m; ++c) {
+      if (w.in_active[std::size_t(c)] || is_fixed(w.kind[std::size_t(c)])) continue;
+      const double sv = w.C.col(c).dot(w.u) - w.beta(c);
+      const double tol = 1e-12 * (w.cn(c) * un + std::abs(w.beta(c))) + 1e-15 * w.cn(c);
+      if (sv < -tol && sv / w.cn(c) < worst) worst = sv / w.cn(c), pc = c;
+    }
+    if (pc < 0) break;
+    double mu_p = 0;
+    for (;;) {
+      const int k = int(w.active.size());
+      const auto cp = w.C.col(pc);
+      // z: c_p projected on the null space of the active normals; r: its coefficients on them
+      w.w.head(k) = w.Qb.leftCols(k).transpose() * cp;
+      w.z = cp - w.Qb.leftCols(k) * w.w.head(k);
+      w.r.head(k) = w.Qb.leftCols(k).transpose() * w.z;
+      w.z -= w.Qb.leftCols(k) * w.r.head(k);
+      w.r.head(k) += w.w.head(k);
+      back_substitute(w, k, w.r);
+      const double zc = w.z.dot(cp);
+      const double t2 = w.z.norm() > 1e-12 * w.cn(pc) ? -(cp.dot(w.u) - w.beta(pc)) / zc : INFINITY;
+      double t1 = INFINITY;
+      int l = -1;
+      for (int j = 0; j < k; ++j)
+        if (!is_fixed(w.kind[std::size_t(w.active[std::size_t(j)])]) && w.r(j) > 0 && w.mu(j) / w.r(j) < t1)
+          t1 = w.mu(j) / w.r(j), l = j;
+      if (!std::isfinite(t1) && !std::isfinite(t2))
+        throw NumericalError(
+            "infeasible step constraints: no foot placement within the kinematic limits and bounds meets the terminal "
+            "condition");
+      const double t = std::min(t1, t2);
+      if (std::isfinite(t2)) w.u += t * w.z;
+      w.mu.head(k) -= t * w.r.head(k);
+      mu_p += t;
+      if (t2 <= t1) {  // full step: p joins the active set
+        extend_basis(w, k, pc);
+        w.active.push_back(pc);
+        w.in_active[std::size_t(pc)] = 1;
+        w.mu(k) = mu_p;
+        break;
+      }
+      drop_active(w, l);  // partial step: l leaves, p is tried again
+      if (++it >= max_iterations) break;
+    }
+  }
+  if (it >= max_iterations) throw NumericalError("foot-placement QP with step constraints did not converge");
+  // back to x and the multipliers of qp.h's Lagrangian (Q (x - r) = sum mu_i a_i)
+  s.x = p.x_ref + w.dinv.cwiseProduct(w.u);
+  s.lambda.setZero(me);
+  s.mu.setZero(n);
+  s.active.assign(std::size_t(n), Active::None);
+  s.row_mu.setZero(mg);
+  s.row_active.assign(std::size_t(mg), Active::None);
+  for (std::size_t j = 0; j < w.active.size(); ++j) {
+    const int c = w.active[j], i = w.index[std::size_t(c)];
+    const double v = w.mu(Eigen::Index(j));
+    switch (w.kind[std::size_t(c)]) {
+      case kEquality: s.lambda(i) = -v; break;
+      case kBoundLower: s.active[std::size_t(i)] = Active::Lower, s.mu(i) = v; break;
+      case kBoundUpper: s.active[std::size_t(i)] = Active::Upper, s.mu(i) = v; break;
+      case kBoundFixed: s.active[std::size_t(i)] = v >= 0 ? Active::Lower : Active::Upper, s.mu(i) = std::abs(v); break;
+      case kRowLower: s.row_active[std::size_t(i)] = Active::Lower, s.row_mu(i) = v; break;
+      case kRowUpper: s.row_active[std::size_t(i)] = Active::Upper, s.row_mu(i) = v; break;
+      default: s.row_active[std::size_t(i)] = v >= 0 ? Active::Lower : Active::Upper, s.row_mu(i) = std::abs(v); break;
+    }
+  }
+  s.iterations = it + 1;
+  s.equality_residual = 0;
+  for (int k = 0; k < me; ++k) s.equality_residual = std::max(s.equality_residual, std::abs(p.M.row(k).dot(s.x) - p.N(k)));
 }
 
 }  // namespace gaitkit::react

@@ -102,6 +102,10 @@ struct Robot {
   std::optional<Leveling> leveling;   ///< absent if hand-written
   std::optional<double> step_cycle;   ///< nominal step cycle of the walking pattern, s
   std::optional<double> max_step;     ///< reach: longest step (stance to landing foot, horizontal), m
+  // Kinematic step limits, in the frame of the foot stepped from (react/step_limits.h):
+  std::optional<double> min_step_width;   ///< lateral distance of the landing foot at least, m (default: from the soles)
+  std::optional<double> max_step_length;  ///< |forward / backward distance| at most, m
+  std::optional<double> max_step_width;   ///< lateral distance at most, m
 
   const Foot& foot(Side s) const { return feet[index(s)]; }
   Foot& foot(Side s) { return feet[index(s)]; }

@@ -88,6 +88,9 @@ io::Json robot_to_json(const Robot& r) {
   j["omega"] = r.omega;
   if (r.step_cycle) j["step_cycle"] = *r.step_cycle;
   if (r.max_step) j["max_step"] = *r.max_step;
+  if (r.min_step_width) j["min_step_width"] = *r.min_step_width;
+  if (r.max_step_length) j["max_step_length"] = *r.max_step_length;
+  if (r.max_step_width) j["max_step_width"] = *r.max_step_width;
   for (Side s : kSides) {
     const Foot& f = r.foot(s);
     io::Json jf = io::Json::object();
@@ -163,6 +166,11 @@ Robot robot_from_document(const io::Document& doc) {
   }
   if (root.has("step_cycle")) r.step_cycle = root["step_cycle"].number();
   if (root.has("max_step")) r.max_step = root["max_step"].number();
+  if (root.has("min_step_width")) r.min_step_width = root["min_step_width"].number();
+  if (root.has("max_step_length")) r.max_step_length = root["max_step_length"].number();
+  if (root.has("max_step_width")) r.max_step_width = root["max_step_width"].number();
+  if (r.min_step_width && r.max_step_width && *r.max_step_width < *r.min_step_width)
+    root["max_step_width"].fail("smaller than min_step_width = " + format_number(*r.min_step_width));
 
   if (root.has("feet") == root.has("sole"))
     root.fail(root.has("feet") ? "give either \"feet\" or the shorthand \"sole\", not both"

@@ -27,6 +27,14 @@ const char* to_string(Strategy s) {
   }
 }
 
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::Recovered: return "recovered";
+    case Outcome::Infeasible: return "infeasible";
+    default: return "fell";
+  }
+}
+
 Strategy strategy_from_string(const std::string& s) {
   for (Strategy k : {Strategy::Combined, Strategy::Feedback, Strategy::Step, Strategy::None, Strategy::Timing})
     if (s == to_string(k)) return k;
@@ -68,6 +76,10 @@ ClosedLoop::ClosedLoop(const plan::Footsteps& walk, const robot::Robot& robot, c
   reaction_.window = cfg.window;
   reaction_.mass = mass_;
   reaction_.placement.max_deviation = cfg.max_deviation;
+  if (cfg.step_limits) reaction_.placement.limits = react::step_limits(robot);
+  feasibility_.robot = &robot_;
+  walk0_violations_ = check_feasibility(walk0_, nullptr, feasibility_).violations;
+  feasibility_.context = "after the reactive steps";
   for (const auto& st : walk0_.steps) reaction_.reach_reference.push_back(st.position.head<2>());
   plan_ = plan;
   n_ticks_ = std::size_t(std::llround((plan.t_end() + cfg.settle) / cfg.dt)) + 1;
@@ -163,20 +175,23 @@ SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, c
     res_.com_tracking_rms = std::sqrt(tracking_sum2_ / double(res_.ticks));
     res_.zmp_inside_support_fraction = double(zmp_inside_) / double(res_.ticks);
   }
-  if (decided_recovered) {
-    res_.recovered = true;
-  } else if (!res_.fall_time) {
+  bool at_rest = decided_recovered;
+  if (!decided_recovered && !res_.fall_time) {
     const auto& x = plant.truth().x;
     const auto& v = plant.truth().v;
     const int n = int(walk_.steps.size());
     const Polygon final_poly = support_polygon(robot_, walk_, {n - 2, n - 1});
-    res_.recovered = std::hypot(v[0], v[1]) < kRestSpeed && final_poly.contains(Eigen::Vector2d(x[0], x[1]));
-    if (!res_.recovered) res_.fall_reason = "not-at-rest-at-end";
+    at_rest = std::hypot(v[0], v[1]) < kRestSpeed && final_poly.contains(Eigen::Vector2d(x[0], x[1]));
+    if (!at_rest) res_.fall_reason = "not-at-rest-at-end";
   }
   for (std::size_t s = 0; s < walk_.steps.size(); ++s) {
     const Eigen::Vector2d d = walk_.steps[s].position.head<2>() - walk0_.steps[s].position.head<2>();
     if (d.norm() > 0) res_.modified_steps.push_back({int(s), d});
   }
+  res_.step_violations =
+      res_.modified_steps.empty() ? walk0_violations_ : check_feasibility(walk_, nullptr, feasibility_).violations;
+  res_.outcome = !res_.step_violations.empty() ? Outcome::Infeasible : at_rest ? Outcome::Recovered : Outcome::Fell;
+  res_.recovered = res_.outcome == Outcome::Recovered;
   return res_;
 }
 
@@ -256,7 +271,11 @@ void ClosedLoop::react(Plant& plant, double t) {
   if (cfg_.strategy == Strategy::Timing)
     if (std::optional<TimedStep> timed = adapt_step_timing(walk_, plan_, t, now_.ideal, shift, reaction_, r, timing_))
       if (timed->step) r = std::move(timed->step);
-  if (!r) return;
+  if (!r) {
+    ++res_.replans_refused;
+    return;
+  }
+  if (r->share < 1) ++res_.replans_limited;
   walk_ = r->walk;
   plan_ = r->trajectory;
   ++plan_version_;

@@ -46,6 +46,7 @@
 #include "gaitkit/sim/timed_step.h"
 #include "gaitkit/robot/robot.h"
 #include "gaitkit/sim/early_stop.h"
+#include "gaitkit/sim/feasibility.h"
 #include "gaitkit/sim/plant.h"
 #include "gaitkit/sim/push_profile.h"
 #include "gaitkit/sim/sensors.h"
@@ -84,6 +85,9 @@ struct SimConfig {
   /// The selector's bounds (28) lie this far inside the support polygon's extent on every
   /// side, m (a safety margin; negative widens them); 0: the polygon itself.
   double support_margin = 0;
+  /// The reactive steps keep the robot's kinematic step limits (react/step_limits.h: no
+  /// crossing, no overlapping soles, step length and width); false: the paper's QP.
+  bool step_limits = true;
   /// The timing strategy's bounds on the current step's single support and the weight of a change.
   react::TimingLimits timing;
   SensorSetup sensors;
@@ -94,14 +98,28 @@ struct StepDelta {
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();
 };
 
+/// What became of a run: recovered (at rest over the final support, no fall, every step of
+/// the executed walk feasible), fell (a fall, or not at rest at the end), or infeasible (the
+/// executed walk breaks a step check of feasibility.h: crossing, overlapping soles, reach or
+/// the step limits; whatever the plant did with it, no robot takes that walk).
+enum class Outcome { Recovered, Fell, Infeasible };
+const char* to_string(Outcome o);  ///< "recovered", "fell", "infeasible"
+
 struct SimResult {
-  bool recovered = false;
+  bool recovered = false;  ///< outcome == Recovered
+  Outcome outcome = Outcome::Fell;
+  /// The step checks of the executed walk (the final walk: the planned one with every
+  /// reactive change; its ZMP is the plant's and is not checked here).
+  std::vector<Violation> step_violations;
   std::optional<double> fall_time;
   std::string fall_reason;  ///< "" when none
   double peak_zmp_deviation = 0;  ///< max |p - p_ideal| (the current plan's ideal ZMP), m
   double peak_cog_deviation = 0;  ///< max |x - x_ideal|, m
   std::vector<StepDelta> modified_steps;
   int replans = 0;
+  /// Re-plans whose reactive step could take only a share of the shift (the bounds or the
+  /// step limits left no placement for all of it), and attempts that found none at all.
+  int replans_limited = 0, replans_refused = 0;
   std::vector<double> replan_times;  ///< s, as logged (k dt): the ticks whose re-plan moved the walk
   std::size_t ticks = 0;  ///< ticks simulated
   /// Early stop: the time from which the outcome and the peaks were known (the run ended
@@ -189,6 +207,8 @@ class ClosedLoop {
   std::size_t n_ticks_ = 0;
   StepTimingContext timing_;  ///< the timing strategy's (sim/timed_step.h)
   bool early_stop_applies_ = false;
+  FeasibilityOptions feasibility_;         ///< the step checks of the executed walk
+  std::vector<Violation> walk0_violations_;  ///< those of the walk as given
   DeviationModel deviation_;
 
   // state of the run

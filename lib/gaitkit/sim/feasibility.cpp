@@ -25,11 +25,21 @@ FeasibilityOptions feasibility_options(const robot::Robot* robot, const std::str
   return o;
 }
 
+const robot::Robot& default_sole_robot() {
+  static const robot::Robot r = robot::robot_from_document(io::parse_document(
+      R"({"schema": "gaitkit.robot/1", "name": "default sole", "mass": 1, "com_height": 0.8,
+          "sole": {"length": )" + io::format_number(kDefaultSoleLength) + R"(, "width": )" +
+          io::format_number(kDefaultSoleWidth) + "}}",
+      "<default sole>", "robot"));
+  return r;
+}
+
 const char* to_string(ViolationKind k) {
   switch (k) {
     case ViolationKind::ZmpOutsideSupport: return "zmp-outside-support";
     case ViolationKind::Crossing: return "crossing";
     case ViolationKind::Overlap: return "overlap";
+    case ViolationKind::StepLimit: return "step-limit";
     default: return "reach";
   }
 }
@@ -43,14 +53,6 @@ std::string num3(double v) {  // lengths in messages: 3 decimals (mm)
 }
 std::string mm(double m) { return num3(m) + " m"; }
 
-const robot::Robot& default_sole_robot() {
-  static const robot::Robot r = robot::robot_from_document(io::parse_document(
-      R"({"schema": "gaitkit.robot/1", "name": "default sole", "mass": 1, "com_height": 0.8,
-          "sole": {"length": )" + io::format_number(kDefaultSoleLength) + R"(, "width": )" +
-          io::format_number(kDefaultSoleWidth) + "}}",
-      "<default sole>", "robot"));
-  return r;
-}
 
 std::string steps_text(const std::vector<int>& feet) {
   if (feet.size() == 1) return "step " + std::to_string(feet[0]);
@@ -108,6 +110,10 @@ Feasibility check_feasibility(const plan::Footsteps& walk, const plan::Plan* pla
   const robot::Robot& rob = opt.robot ? *opt.robot : default_sole_robot();
   Feasibility f;
   f.max_step = opt.max_step ? opt.max_step : opt.robot ? opt.robot->max_step : std::nullopt;
+  const react::StepLimits limits = react::step_limits(rob);
+  f.min_step_width = limits.min_width;
+  f.max_step_width = limits.max_width;
+  f.max_step_length = limits.max_length;
   const std::string pre = opt.context.empty() ? "" : opt.context + ": ";
   std::vector<Violation>& out = f.violations;
   if (plan) {
@@ -128,10 +134,27 @@ Feasibility check_feasibility(const plan::Footsteps& walk, const plan::Plan* pla
   for (std::size_t i = 1; i < walk.steps.size(); ++i) {
     const plan::Step &a = walk.steps[i - 1], &b = walk.steps[i];
     const std::vector<int> pair{int(i) - 1, int(i)};
+    const Eigen::Vector2d local = Eigen::Rotation2Dd(-a.yaw) * (b.position - a.position).head<2>();
+    const auto step_limit = [&](const char* limit, double value, double bound, const std::string& what) {
+      Violation v;
+      v.kind = ViolationKind::StepLimit;
+      v.steps = pair;
+      v.amount = value;
+      v.limit = limit;
+      v.limit_value = bound;
+      v.message = pre + "step " + std::to_string(i) + " lands " + mm(value) + " " + what + " step " + std::to_string(i - 1) +
+                  ", " + (value < bound ? "closer than " : "beyond ") + limit + " = " + mm(bound);
+      out.push_back(v);
+    };
+    if (f.max_step_length && std::abs(local.x()) > *f.max_step_length + opt.tolerance)
+      step_limit("max_step_length", std::abs(local.x()), *f.max_step_length, local.x() > 0 ? "ahead of" : "behind");
     // crossing: b seen from a's frame; a left foot belongs at +y of a right one
     if (a.side != plan::Side::Unspecified && b.side != plan::Side::Unspecified && a.side != b.side) {
-      const Eigen::Vector2d local = Eigen::Rotation2Dd(-a.yaw) * (b.position - a.position).head<2>();
       const double wrong = b.side == plan::Side::Left ? -local.y() : local.y();
+      if (wrong < 0 && -wrong < f.min_step_width - opt.tolerance)
+        step_limit("min_step_width", -wrong, f.min_step_width, "beside");
+      if (f.max_step_width && -wrong > *f.max_step_width + opt.tolerance)
+        step_limit("max_step_width", -wrong, *f.max_step_width, "beside");
       if (wrong >= 0) {
         Violation v;
         v.kind = ViolationKind::Crossing;
@@ -186,6 +209,11 @@ io::Json feasibility_to_json(const Feasibility& f) {
         j["length_m"] = v.amount;
         j["max_step_m"] = *f.max_step;
         break;
+      case ViolationKind::StepLimit:
+        j["limit"] = v.limit;
+        j["value_m"] = v.amount;
+        j["limit_m"] = v.limit_value;
+        break;
     }
     j["message"] = v.message;
     vs.push_back(j);
@@ -195,7 +223,10 @@ io::Json feasibility_to_json(const Feasibility& f) {
            {{"zmp_support", f.soles.empty() ? io::Json(nullptr) : io::Json(f.soles)},
             {"crossing", true},
             {"overlap", true},
-            {"max_step_m", f.max_step ? io::Json(*f.max_step) : io::Json(nullptr)}}},
+            {"max_step_m", f.max_step ? io::Json(*f.max_step) : io::Json(nullptr)},
+            {"min_step_width_m", f.min_step_width},
+            {"max_step_width_m", f.max_step_width ? io::Json(*f.max_step_width) : io::Json(nullptr)},
+            {"max_step_length_m", f.max_step_length ? io::Json(*f.max_step_length) : io::Json(nullptr)}}},
           {"violations", vs}};
 }
 

@@ -12,7 +12,13 @@
 //   overlap              the soles of two consecutive feet (on the ground together in the
 //                        DS between them) intersect: the penetration depth;
 //   reach                a landing foot farther than max_step (horizontal distance) from the
-//                        foot it steps from.
+//                        foot it steps from;
+//   step-limit           the robot's kinematic step limits (react/step_limits.h), in the frame
+//                        of the earlier foot: a landing foot of the other side closer beside it
+//                        than min_step_width (but on its own side: else crossing), farther to
+//                        the side than max_step_width, or farther forward or backward than
+//                        max_step_length. (The reactive steps keep these and the overlap as
+//                        constraints, so a walk they modify passes.)
 //
 // Soles: the robot's sole rectangles (robot.h, yawed with the steps); without a robot,
 // the default sole 0.24 x 0.14 m (the HRP-2 class sole of data/robots/robot.json) centred
@@ -26,19 +32,23 @@
 #include "gaitkit/io/json.h"
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
+#include "gaitkit/react/step_limits.h"
 #include "gaitkit/robot/robot.h"
 
 namespace gaitkit::sim {
 
 inline constexpr double kDefaultSoleLength = 0.24, kDefaultSoleWidth = 0.14;  ///< m
 
-enum class ViolationKind { ZmpOutsideSupport, Crossing, Overlap, Reach };
-const char* to_string(ViolationKind k);  ///< "zmp-outside-support", "crossing", "overlap", "reach"
+enum class ViolationKind { ZmpOutsideSupport, Crossing, Overlap, Reach, StepLimit };
+/// "zmp-outside-support", "crossing", "overlap", "reach", "step-limit"
+const char* to_string(ViolationKind k);
 
 struct Violation {
   ViolationKind kind = ViolationKind::ZmpOutsideSupport;
   std::vector<int> steps;     ///< the steps concerned (the feet on the ground, or the pair)
-  double amount = 0;          ///< m: ZMP distance outside, wrong-side distance, overlap depth, step length
+  double amount = 0;          ///< m: ZMP distance outside, wrong-side distance, overlap depth, step length or width
+  std::string limit;          ///< step-limit: "min_step_width", "max_step_width" or "max_step_length"
+  double limit_value = 0;     ///< step-limit: the limit, m
   // ZMP only: the segment's phase, the interval outside and the worst instant and point
   plan::Phase phase = plan::Phase::SS;
   double t_start = 0, t_end = 0, t_worst = 0;
@@ -55,6 +65,10 @@ struct FeasibilityOptions {
   std::string context;                  ///< prefix of the messages, e.g. "after the reactive steps"
 };
 
+/// The robot of the default sole (a hand-written robot document with it): whose soles and
+/// step limits a tool checks and keeps without --robot.
+const robot::Robot& default_sole_robot();
+
 /// The options of a tool's check: the robot (nullptr: the default sole) read from
 /// `robot_file` (named in the block as io::source_name gives it) and the --max-step override.
 FeasibilityOptions feasibility_options(const robot::Robot* robot, const std::string& robot_file,
@@ -64,6 +78,8 @@ struct Feasibility {
   std::vector<Violation> violations;
   std::string soles;                ///< what the ZMP was checked against ("" when no plan was given)
   std::optional<double> max_step;   ///< the reach checked, m (nullopt: not checked)
+  double min_step_width = 0;        ///< the step limits checked, m
+  std::optional<double> max_step_width, max_step_length;
   bool feasible() const { return violations.empty(); }
 };
 

@@ -46,6 +46,7 @@ std::optional<react::PushReaction> reactive_step_within_reach(const plan::Footst
     if (!r) return std::nullopt;
   }
   r->t = t;
+  r->share = scale;
   const bool planned = attempt([&] {
                          react::replan_trajectory(*r, walk, plan, scaled(shift, scale));
                          return true;

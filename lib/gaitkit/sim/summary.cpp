@@ -36,7 +36,8 @@ io::Json controller_json(const SimConfig& cfg, const control::Poles& poles) {
           {"max_deviation_m", cfg.max_deviation ? io::Json(*cfg.max_deviation) : io::Json(nullptr)},
           {"replan_period_s", cfg.replan_period},
           {"shift_selector", cfg.shift_selector},
-          {"support_margin_m", cfg.support_margin}};
+          {"support_margin_m", cfg.support_margin},
+          {"step_limits", cfg.step_limits}};
 }
 
 io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::Robot& robot,
@@ -45,12 +46,15 @@ io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::
   for (const auto& m : r.modified_steps) mods.push_back({{"index", m.index}, {"delta", {m.delta.x(), m.delta.y()}}});
   return {{"schema", "gaitkit.simsummary/1"},
           {"recovered", r.recovered},
+          {"outcome", to_string(r.outcome)},
           {"fall_time_s", r.fall_time ? io::Json(*r.fall_time) : io::Json(nullptr)},
           {"fall_reason", r.fall_reason.empty() ? io::Json(nullptr) : io::Json(r.fall_reason)},
           {"peak_zmp_deviation_m", r.peak_zmp_deviation},
           {"peak_cog_deviation_m", r.peak_cog_deviation},
           {"modified_steps", mods},
           {"replans", r.replans},
+          {"replans_limited", r.replans_limited},
+          {"replans_refused", r.replans_refused},
           {"plant", r.plant},
           {"com_tracking_rms_m", r.com_tracking_rms},
           {"com_tracking_max_m", r.com_tracking_max},
@@ -66,6 +70,7 @@ io::Json summary_to_json(const SimResult& r, const SimConfig& cfg, const robot::
             {"lock_s", cfg.lock},
             {"window", cfg.window},
             {"max_deviation_m", cfg.max_deviation ? io::Json(*cfg.max_deviation) : io::Json(nullptr)},
+            {"step_limits", cfg.step_limits},
             {"fall_distance_m", cfg.fall_distance},
             {"settle_s", cfg.settle},
             {"robot", robot.name},

@@ -242,6 +242,7 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
           SweepCell& c = s.cell;
           c.poles = res.poles;
           c.recovered = res.recovered;
+          c.outcome = res.outcome;
           c.fall_time = res.fall_time;
           c.peak_zmp_deviation = res.peak_zmp_deviation;
           c.modified_steps = int(res.modified_steps.size());
@@ -292,7 +293,7 @@ std::vector<SweepCell> run_sweep(const plan::Footsteps& walk, const robot::Robot
 
 const char* const kSweepHeader =
     "impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
-    "fall_time_s,peak_zmp_deviation_m,modified_steps,replans";
+    "fall_time_s,peak_zmp_deviation_m,modified_steps,replans,feasible,outcome";
 
 std::string sweep_header(const SweepColumns& columns) {
   return std::string(kSweepHeader) + (columns.capturability ? ",capturable_steps" : "");
@@ -307,6 +308,7 @@ void write_sweep_row(io::CsvWriter& w, const SweepCell& c, const SweepColumns& c
   else
     w.text("");
   w.num(c.peak_zmp_deviation).integer(c.modified_steps).integer(c.replans);
+  w.integer(c.outcome == Outcome::Infeasible ? 0 : 1).text(to_string(c.outcome));
   if (!columns.capturability) return;
   if (c.capturable_steps)
     w.integer(*c.capturable_steps);

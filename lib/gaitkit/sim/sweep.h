@@ -50,7 +50,8 @@ struct SweepCell {
   double impulse = 0, onset = 0, direction_deg = 0, duration = 0, lpf_cutoff = 0;
   control::Poles poles;
   Strategy strategy = Strategy::Combined;
-  bool recovered = false;
+  bool recovered = false;           ///< outcome == Recovered
+  Outcome outcome = Outcome::Fell;  ///< closed_loop.h
   std::optional<double> fall_time;  ///< empty when none (an empty CSV field)
   double peak_zmp_deviation = 0;
   int modified_steps = 0;

@@ -38,6 +38,7 @@ io::Json config_json(const SimConfig& c) {
           {"window", c.window},
           {"replan_period_s", c.replan_period},
           {"shift_selector", c.shift_selector},
+          {"step_limits", c.step_limits},
           {"timing", {{"min_single_support_s", c.timing.min_single_support},
                       {"max_single_support_s", c.timing.max_single_support},
                       {"weight_m2ps2", c.timing.weight}}},
@@ -170,7 +171,7 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
   static const char* const kColumns[] = {"cell", "impulse_ns", "onset_s", "direction_deg", "duration_s",
                                          "lpf_cutoff_radps", "pole1_re", "pole2_re", "pole3_re", "strategy",
                                          "recovered", "fall_time_s", "peak_zmp_deviation_m", "modified_steps",
-                                         "replans", "capturable_steps"};
+                                         "replans", "feasible", "outcome", "capturable_steps"};
   const std::size_t kFields = sizeof kColumns / sizeof kColumns[0] - (part.columns.capturability ? 0 : 1);
   std::vector<std::string_view> f;
   while (next_line(line)) {
@@ -222,7 +223,14 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
     c.peak_zmp_deviation = number(12);
     c.modified_steps = count(13);
     c.replans = count(14);
-    if (part.columns.capturability && !f[15].empty()) c.capturable_steps = count(15);
+    if (f[15] != "0" && f[15] != "1") bad(15, "expected 0 or 1");
+    if (f[16] == "recovered") c.outcome = Outcome::Recovered;
+    else if (f[16] == "fell") c.outcome = Outcome::Fell;
+    else if (f[16] == "infeasible") c.outcome = Outcome::Infeasible;
+    else bad(16, "expected recovered, fell or infeasible");
+    if ((f[15] == "0") != (c.outcome == Outcome::Infeasible)) bad(15, "disagrees with the outcome " + std::string(f[16]));
+    if (c.recovered != (c.outcome == Outcome::Recovered)) bad(10, "disagrees with the outcome " + std::string(f[16]));
+    if (part.columns.capturability && !f[17].empty()) c.capturable_steps = count(17);
     part.rows.push_back(c);
   }
   if (part.complete) {

@@ -83,6 +83,7 @@ std::optional<TimedStep> adapt_step_timing(const plan::Footsteps& walk0, const p
   react::PlacementOptions unbounded = reaction.placement;
   unbounded.max_deviation.reset();
   unbounded.use_document_bounds = false;
+  unbounded.limits.reset();
   std::vector<int> steps;
   react::Placement before, after;
   if (!attempt([&] {
