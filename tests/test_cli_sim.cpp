@@ -161,10 +161,12 @@ TEST(GaitSimCli, MaxDeviationZeroMeansNoMovement) {
     std::istringstream in(r.out);
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line.substr(line.size() - 23), ",modified_steps,replans") << line;
-    while (std::getline(in, line)) {
-      const auto last = line.rfind(','), before = line.rfind(',', last - 1);
-      modified.push_back(line.substr(before + 1, last - before - 1));
+    EXPECT_EQ(line.substr(line.size() - 40), ",modified_steps,replans,feasible,outcome") << line;
+    while (std::getline(in, line)) {  // the fourth field from the end
+      std::size_t end = line.size();
+      for (int k = 0; k < 3; ++k) end = line.rfind(',', end - 1);
+      const auto before = line.rfind(',', end - 1);
+      modified.push_back(line.substr(before + 1, end - before - 1));
     }
     EXPECT_EQ(modified.size(), 4u);
     return modified;

@@ -89,10 +89,14 @@ TEST(Feasibility, OverlappingSolesAndReach) {
   plan::Footsteps w = straight();
   w.steps[5].position = Eigen::Vector3d(0.65, -0.005, 0);  // 0.1 m right of step 4: the soles are 0.14 m wide
   const sim::Feasibility f = sim::check_feasibility(w, nullptr, {nullptr, "", 0.3});
-  ASSERT_EQ(kinds(f), (std::vector<std::string>{"overlap", "reach"}));
-  EXPECT_EQ(f.violations[0].message, "the soles of steps 4 and 5 overlap by 0.040 m");
-  EXPECT_EQ(f.violations[1].message, "step 6 lands 0.364 m from step 5, beyond the reach of 0.300 m");
-  EXPECT_EQ(f.violations[1].steps, (std::vector<int>{5, 6}));
+  // step 5 is also closer beside step 4, and step 6 beside step 5, than the default sole's
+  // min_step_width (0.07 + 0.07 + 0.02 m)
+  ASSERT_EQ(kinds(f), (std::vector<std::string>{"step-limit", "overlap", "step-limit", "reach"}));
+  EXPECT_EQ(f.violations[0].message, "step 5 lands 0.100 m beside step 4, closer than min_step_width = 0.160 m");
+  EXPECT_EQ(f.violations[0].limit, "min_step_width");
+  EXPECT_EQ(f.violations[1].message, "the soles of steps 4 and 5 overlap by 0.040 m");
+  EXPECT_EQ(f.violations[3].message, "step 6 lands 0.364 m from step 5, beyond the reach of 0.300 m");
+  EXPECT_EQ(f.violations[3].steps, (std::vector<int>{5, 6}));
   // the reach comes from the robot document when no max_step is given; none: not checked
   robot::Robot rob = robot::load_robot(data("robots/robot.json"));
   EXPECT_FALSE(sim::check_feasibility(straight(), nullptr, {&rob, "robot.json", std::nullopt}).max_step);
@@ -152,9 +156,10 @@ TEST(FeasibilityCli, ImpossibleResultsAreReportedInTheBlockAndOnStderr) {
   EXPECT_EQ(c["steps"], io::Json::array({2, 3}));
   EXPECT_NEAR(c["wrong_side_m"].get<double>(), 0.005, 1e-12);
   EXPECT_EQ(b["checked"]["zmp_support"], "the default sole 0.24 x 0.14 m (no robot document)");
-  // the QP of the first README example before issue 15 (both axes): the last feet overlap
+  // the paper's QP (no step limits) of the first README example before issue 15 (both axes):
+  // the last feet overlap
   const auto q = test::run("cd " + tmp.path().string() + " && " + tool("gait-react") + " " + data("plans/single-start.json") +
-                           " --weights 1,1,2,4 -o moved.json --robot " + data("robots/robot.json"));
+                           " --weights 1,1,2,4 -o moved.json --no-step-limits --robot " + data("robots/robot.json"));
   ASSERT_EQ(q.exit_code, 0) << q.err;
   EXPECT_NE(q.err.find("gait-react: warning: infeasible: the soles of steps 3 and 4 overlap by "), std::string::npos) << q.err;
   const io::Json moved = io::Json::parse(test::read_file(tmp / "moved.json"));
@@ -247,7 +252,8 @@ TEST(FeasibilityCli, ReactiveStepsThatCrossTheFeetAreReported) {
   test::write_file(tmp / "push.json", R"({"schema":"gaitkit.push/1","onset":{"step":3,"fraction":0.1},"duration":0.1,)"
                                       R"("magnitude":150,"direction_deg":270})");
   const std::string cmd = "cd " + tmp.path().string() + " && " + tool("gait-sim") + " run " + data("plans/straight.json") +
-                          " --robot " + data("robots/robot.json") + " --push push.json --strategy step -o log.csv --summary s.json";
+                          " --robot " + data("robots/robot.json") +
+                          " --push push.json --strategy step --no-step-limits -o log.csv --summary s.json";
   const auto r = test::run(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.rfind("gait-sim: warning: infeasible: after the reactive steps: steps 3 and 4 cross: the left foot (step 4) "
@@ -275,4 +281,17 @@ TEST(FeasibilityCli, ReactiveStepsThatCrossTheFeetAreReported) {
   EXPECT_EQ(strict.err.rfind("gait-sim: infeasible: after the reactive steps: steps 3 and 4 cross: ", 0), 0u) << strict.err;
   EXPECT_EQ(std::count(strict.err.begin(), strict.err.end(), '\n'), 1) << strict.err;
   for (const char* f : {"log.csv", "log.csv.meta.json", "s.json"}) EXPECT_FALSE(fs::exists(tmp / f)) << f;
+  // the run is not recovered: its outcome says why
+  EXPECT_EQ(s["outcome"], "infeasible");
+  EXPECT_FALSE(s["recovered"].get<bool>());
+  // with the step limits (the default) the same push moves no foot across: feasible steps
+  std::string limited = cmd;
+  limited.replace(limited.find(" --no-step-limits"), 17, "");
+  const auto l = test::run(limited);
+  ASSERT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_EQ(l.err.find("infeasible"), std::string::npos) << l.err;
+  const io::Json ls = io::Json::parse(test::read_file(tmp / "s.json"));
+  EXPECT_TRUE(ls["feasibility"]["feasible"].get<bool>());
+  EXPECT_NE(ls["outcome"], "infeasible");
+  EXPECT_EQ(ls["recovered"].get<bool>(), ls["outcome"] == "recovered");
 }

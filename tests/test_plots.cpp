@@ -220,13 +220,14 @@ TEST_F(Plots, CompareCountsTheCellsOnlyOneMapRecovers) {
   std::vector<std::string> hs, vs;
   for (std::string w; h >> w;) hs.push_back(w);
   for (std::string w; v >> w;) vs.push_back(w);
-  ASSERT_EQ(hs, (std::vector<std::string>{"strategy", "direction_deg", "recovered_fraction", "recovered/runs", "LIPM_fraction",
-                                          "only_here", "only_LIPM"})) << r.out;
+  ASSERT_EQ(hs, (std::vector<std::string>{"strategy", "direction_deg", "recovered_fraction", "recovered/runs", "infeasible",
+                                          "LIPM_fraction", "only_here", "only_LIPM"})) << r.out;
   ASSERT_EQ(vs.size(), hs.size()) << r.out;
   EXPECT_EQ(vs[3], "8/16");
-  EXPECT_LT(std::stod(vs[4]), std::stod(vs[2]));
-  EXPECT_EQ(vs[5], "2");
-  EXPECT_EQ(vs[6], "0");
+  EXPECT_EQ(vs[4], "0");
+  EXPECT_LT(std::stod(vs[5]), std::stod(vs[2]));
+  EXPECT_EQ(vs[6], "2");
+  EXPECT_EQ(vs[7], "0");
   const auto bad = test::run(env + " --compare " + q(map(5)) + " -o bad.png");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.err, "plot-map: --compare: " + map(5).string() + " is not a sweep of the same grid as " + map(4).string() +

@@ -27,6 +27,8 @@
 #include "gaitkit/react/qp.h"
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/feasibility.h"
+#include "gaitkit/sim/plant_choice.h"
 #include "gaitkit/sim/sweep.h"
 #include "support/plans.h"
 #include "support/test_support.h"
@@ -865,3 +867,54 @@ TEST(LogProperties, CorruptCellIsAnInputErrorNamingRowAndColumn) {
 }
 
 }  // namespace
+
+// Honest outcomes (issue 25): with the step limits, the reactive steps never produce an
+// infeasible walk on either plant, and a recovered run's executed walk passes an
+// independent feasibility check; without them (the paper's QP) lateral pushes make the
+// reactive step cross the stance foot, and those runs are infeasible, never recovered.
+TEST(SimProperties, RecoveredRunsHaveFeasibleWalks) {
+  std::mt19937 rng(2501);
+  std::uniform_real_distribution<double> u(0, 1);
+  const plan::Footsteps walk = plan::load_footsteps((test::source_dir() / "data/plans/straight.json").string());
+  const double t_ref = sim::reference_onset(plan::plan_analytic(walk), 3);
+  const sim::FeasibilityOptions check = sim::feasibility_options(&test_robot(), "robot.json", std::nullopt);
+  int recovered = 0, infeasible_without = 0, mujoco_runs = 0;
+  for (int k = 0; k < 24; ++k) {
+    sim::SimConfig cfg;
+    cfg.strategy = std::array{sim::Strategy::Combined, sim::Strategy::Step, sim::Strategy::Timing}[k % 3];
+    const double impulse = 3 + 50 * u(rng), onset = t_ref + 0.05 + 0.7 * u(rng);
+    const double dir = (u(rng) < 0.7 ? (u(rng) < 0.5 ? 90.0 : 270.0) + 40 * (u(rng) - 0.5) : 360 * u(rng)) * kPi / 180;
+    const auto push = sim::SimPush::with_impulse(impulse, onset, 0.1, dir, sim::Profile::Rectangle);
+    std::ostringstream name;
+    name << sim::to_string(cfg.strategy) << ", " << impulse << " N s at " << onset << " s, " << dir * 180 / kPi << " deg";
+    SCOPED_TRACE(name.str());
+    const bool on_mujoco = k % 8 == 0;  // a few on the multibody plant (a second each)
+    sim::PlantChoice plant;
+    if (on_mujoco) plant.name = "mujoco", plant.model = (test::source_dir() / "data/robots/hrp2class.xml").string(), ++mujoco_runs;
+    const auto run = [&](const sim::SimConfig& c) {
+      sim::ClosedLoop loop(walk, test_robot(), c);
+      const auto body = sim::make_plant(plant, test_robot(), walk, c.dt, c.sensors, 0.0);
+      return loop.run(*body, push);
+    };
+    const sim::SimResult res = run(cfg);
+    EXPECT_NE(res.outcome, sim::Outcome::Infeasible) << res.step_violations.front().message;
+    const sim::Feasibility f = sim::check_feasibility(res.final_walk, nullptr, check);
+    if (res.recovered) {
+      ++recovered;
+      EXPECT_TRUE(f.feasible()) << f.violations.front().message;
+    }
+    if (on_mujoco) continue;
+    sim::SimConfig paper = cfg;
+    paper.step_limits = false;
+    const sim::SimResult loose = run(paper);
+    const bool feasible = sim::check_feasibility(loose.final_walk, nullptr, check).feasible();
+    EXPECT_EQ(loose.outcome == sim::Outcome::Infeasible, !feasible);
+    if (!feasible) {
+      ++infeasible_without;
+      EXPECT_FALSE(loose.recovered);
+    }
+  }
+  EXPECT_GT(recovered, 3);
+  EXPECT_GT(infeasible_without, 2) << "the paper's QP should cross the stance foot on some of these pushes";
+  EXPECT_EQ(mujoco_runs, 3);
+}

@@ -5,11 +5,14 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
+#include <optional>
+#include <random>
 
 #include "gaitkit/io/error.h"
 #include "gaitkit/lipm/chain.h"
 #include "gaitkit/plan/plan.h"
 #include "gaitkit/react/placement.h"
+#include "gaitkit/react/push_reaction.h"
 #include "gaitkit/react/qp.h"
 #include "support/plans.h"
 
@@ -387,5 +390,280 @@ TEST(BoundedQp, RandomProblemsMatchBruteForceActiveSets) {
     const auto s = react::solve_bounded_qp(p);
     EXPECT_LE((s.x - best_x).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
     EXPECT_LE(react::kkt_violation(p, s), 1e-9) << "trial " << trial;
+  }
+}
+
+// --- The general QP (dual active set) and the kinematic step limits (step_limits.h)
+
+namespace {
+
+react::QpProblem random_row_problem(std::mt19937& rng, int n, int me, int mg) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  react::QpProblem p;
+  p.M = Eigen::MatrixXd(me, n);
+  for (int i = 0; i < me * n; ++i) p.M.data()[i] = u(rng);
+  p.N = Eigen::VectorXd(me);
+  for (int i = 0; i < me; ++i) p.N(i) = u(rng);
+  p.x_ref = Eigen::VectorXd(n);
+  p.q = Eigen::VectorXd(n);
+  for (int i = 0; i < n; ++i) p.x_ref(i) = u(rng), p.q(i) = 0.5 + std::abs(u(rng));
+  p.lo = Eigen::VectorXd::Constant(n, -1.5);
+  p.hi = Eigen::VectorXd::Constant(n, 1.5);
+  p.G = Eigen::MatrixXd(mg, n);
+  p.g_lo = Eigen::VectorXd(mg);
+  p.g_hi = Eigen::VectorXd(mg);
+  for (int j = 0; j < mg; ++j) {
+    for (int i = 0; i < n; ++i) p.G(j, i) = u(rng);
+    p.g_lo(j) = j % 3 == 0 ? -INFINITY : -0.3 * std::abs(u(rng));
+    p.g_hi(j) = j % 3 == 1 ? INFINITY : 0.3 * std::abs(u(rng));
+  }
+  return p;
+}
+
+bool meets(const react::QpProblem& p, const Eigen::VectorXd& x, double tol) {
+  if ((p.M * x - p.N).cwiseAbs().maxCoeff() > tol) return false;
+  if ((x - p.hi).maxCoeff() > tol || (p.lo - x).maxCoeff() > tol) return false;
+  const Eigen::VectorXd g = p.G * x;
+  return (g - p.g_hi).maxCoeff() <= tol && (p.g_lo - g).maxCoeff() <= tol;
+}
+
+double qp_cost(const react::QpProblem& p, const Eigen::VectorXd& x) {
+  return 0.5 * (x - p.x_ref).dot(p.q.cwiseProduct(x - p.x_ref));
+}
+
+}  // namespace
+
+TEST(GeneralQp, EqualsTheBoundedSolverWithoutRows) {
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    react::QpProblem p = random_row_problem(rng, 5, 2, 0);
+    p.lo.setConstant(-0.5);
+    p.hi.setConstant(0.5);
+    std::optional<react::QpSolution> b;
+    try {
+      b = react::solve_bounded_qp(p);
+    } catch (const NumericalError&) {
+      EXPECT_THROW(react::solve_qp(p), NumericalError) << "trial " << trial;
+      continue;
+    }
+    const react::QpSolution g = react::solve_qp(p);
+    EXPECT_LE((g.x - b->x).cwiseAbs().maxCoeff(), 1e-10) << "trial " << trial;
+    EXPECT_LE((g.lambda - b->lambda).cwiseAbs().maxCoeff(), 1e-8) << "trial " << trial;
+    EXPECT_LE(react::kkt_violation(p, g), 1e-10) << "trial " << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+}
+
+TEST(GeneralQp, KktWithActiveRowsAndBruteForceOverTheNullSpace) {
+  // n = 4 variables, 2 equality rows: x = x0 + Z t over a 2-D null space. The QP's optimum
+  // satisfies KKT (active rows with multipliers of the right sign) and no feasible point of
+  // a fine grid over t costs less.
+  std::mt19937 rng(5);
+  int with_active_rows = 0, infeasible = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    const react::QpProblem p = random_row_problem(rng, 4, 2, 5);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(p.M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::MatrixXd Z = svd.matrixV().rightCols(2);
+    const Eigen::VectorXd x0 = svd.solve(p.N);
+    double best = INFINITY;
+    constexpr int kGrid = 400;
+    for (int i = 0; i <= kGrid; ++i)
+      for (int j = 0; j <= kGrid; ++j) {
+        const Eigen::VectorXd x = x0 + Z * Eigen::Vector2d(-4.0 + 8.0 * i / kGrid, -4.0 + 8.0 * j / kGrid);
+        if (meets(p, x, 1e-12)) best = std::min(best, qp_cost(p, x));
+      }
+    std::optional<react::QpSolution> s;
+    try {
+      s = react::solve_qp(p);
+    } catch (const NumericalError& e) {
+      EXPECT_NE(std::string(e.what()).find("infeasible step constraints"), std::string::npos) << e.what();
+      EXPECT_FALSE(std::isfinite(best)) << "trial " << trial << ": the grid found a feasible point";
+      ++infeasible;
+      continue;
+    }
+    EXPECT_TRUE(meets(p, s->x, 1e-10)) << "trial " << trial;
+    EXPECT_LE(react::kkt_violation(p, *s), 1e-9) << "trial " << trial;
+    EXPECT_LE(qp_cost(p, s->x), best + 1e-12) << "trial " << trial;
+    if (std::isfinite(best)) EXPECT_LE(best - qp_cost(p, s->x), 0.05 * (1 + best)) << "trial " << trial << " (grid resolution)";
+    for (auto a : s->row_active) with_active_rows += a != react::Active::None;
+  }
+  EXPECT_GT(with_active_rows, 10);
+  EXPECT_LT(infeasible, 20);
+}
+
+namespace {
+
+// A single-start walk on the default sole whose free steps the QP pulls inwards: the COG
+// starts moving right (vy < 0) while the stance foot is the right one, so the next (left)
+// foot is asked to land across the right foot.
+plan::Footsteps inward_walk(double vy, double yaw = 0.0) {
+  io::Json j = test::walk_json(4, "single");
+  j["start"]["com"] = {{"x", {0.0, 0.3}}, {"y", {-0.02, vy}}};
+  for (auto& s : j["steps"]) s["side"] = s["side"] == "left" ? "right" : "left", s["position"][1] = -s["position"][1].get<double>();
+  for (std::size_t k = 0; k < j["steps"].size(); ++k) j["steps"][k]["yaw"] = yaw * double(k);
+  return test::footsteps(j);
+}
+
+react::StepLimits default_limits() {
+  robot::Robot r;
+  for (robot::Side s : robot::kSides) r.foot(s).bounds_x = {-0.12, 0.12}, r.foot(s).bounds_y = {-0.07, 0.07};
+  react::StepLimits l = react::step_limits(r);
+  l.max_length = 0.4;
+  l.max_width = 0.4;
+  return l;
+}
+
+}  // namespace
+
+TEST(StepLimits, DefaultMinimumWidthFromTheSoles) {
+  const react::StepLimits l = default_limits();
+  EXPECT_DOUBLE_EQ(l.min_width, 0.07 + 0.07 + react::kDefaultSoleGap);
+  // the width row of a left foot after a right one: lateral of at least min_width
+  const plan::Footsteps f = inward_walk(0.0);
+  std::vector<react::StepRow> rows;
+  react::append_step_rows(l, f, 1, rows);
+  ASSERT_EQ(rows.size(), 2u);  // width, length
+  EXPECT_EQ(rows[0].kind, react::StepRowKind::Width);
+  EXPECT_DOUBLE_EQ(rows[0].lo, l.min_width);
+  EXPECT_DOUBLE_EQ(rows[0].hi, 0.4);
+  EXPECT_LT(react::row_violation(rows[0], f.steps[0].position.head<2>(), f.steps[1].position.head<2>()), 0);
+  // turned by 0.4 rad, the soles need more room than min_width to clear each other
+  const plan::Footsteps turned = inward_walk(0.0, 0.4);
+  rows.clear();
+  react::append_step_rows(l, turned, 1, rows);
+  EXPECT_NEAR(rows[0].lo, 0.07 + 0.12 * std::sin(0.4) + 0.07 * std::cos(0.4), 1e-12);
+}
+
+namespace {
+
+// The reactive step of test::walk_json(8, "rest") at 0.15 s into the single support on step 3
+// (a right stance foot, left swing foot 4) for a COG velocity shift (vx, vy).
+struct Reaction {
+  plan::Footsteps walk;
+  plan::Plan plan;
+  react::PushReaction r;
+};
+Reaction react_at(double vx, double vy, std::optional<react::StepLimits> limits, double yaw = 0, int window = 3) {
+  io::Json j = test::walk_json(10, "rest");
+  for (std::size_t k = 2; k < j["steps"].size(); ++k) j["steps"][k]["yaw"] = yaw;
+  Reaction out{test::footsteps(j), {}, {}};
+  out.plan = plan::plan_analytic(out.walk);
+  double t = 0;
+  for (const auto& seg : out.plan.segments())
+    if (seg.spec.phase == plan::Phase::SS && seg.spec.step == 3) t = seg.t_start + 0.15;
+  react::PushReactionOptions opt;
+  opt.window = window;
+  opt.placement.limits = limits;
+  out.r = react::reactive_walk(out.walk, out.plan, t, {Eigen::Vector2d(0, vx), Eigen::Vector2d(0, vy)}, opt);
+  return out;
+}
+
+double worst_walk_row(const plan::Footsteps& w, const react::StepLimits& l) {
+  std::vector<react::StepRow> rows;
+  for (int k = 1; k < int(w.steps.size()); ++k) react::append_step_rows(l, w, k, rows);
+  double worst = -INFINITY;
+  for (const auto& r : rows)
+    worst = std::max(worst, react::row_violation(r, w.steps[r.step - 1].position.head<2>(), w.steps[r.step].position.head<2>()));
+  return worst;
+}
+
+}  // namespace
+
+TEST(StepLimits, InactiveLimitsLeaveTheSolutionBitForBit) {
+  const Reaction free_r = react_at(0.02, 0.01, std::nullopt), limited = react_at(0.02, 0.01, default_limits());
+  ASSERT_LT(worst_walk_row(free_r.r.walk, default_limits()), 0) << "the test needs a reaction that meets the limits";
+  ASSERT_TRUE(limited.r.placement);
+  EXPECT_FALSE(limited.r.placement->constraints.coupled);
+  EXPECT_FALSE(limited.r.placement->constraints.rows.empty());
+  for (std::size_t k = 0; k < free_r.r.walk.steps.size(); ++k)
+    EXPECT_EQ(limited.r.walk.steps[k].position, free_r.r.walk.steps[k].position) << "step " << k;
+}
+
+TEST(StepLimits, CrossingStepIsHeldOnItsSideWithKkt) {
+  for (double yaw : {0.0}) {
+    SCOPED_TRACE("yaw " + std::to_string(yaw));
+    const react::StepLimits limits = default_limits();
+    const Reaction free_r = react_at(0.02, -0.01, std::nullopt, yaw, 5);
+    ASSERT_GT(worst_walk_row(free_r.r.walk, limits), 0.002) << "the free reaction must break a limit";
+    const Reaction lr = react_at(0.02, -0.01, limits, yaw, 5);
+    const react::Placement& pl = *lr.r.placement;
+    EXPECT_TRUE(pl.constraints.coupled);
+    EXPECT_LE(worst_walk_row(lr.r.walk, limits), 1e-9);
+    int active = 0;
+    for (std::size_t r = 0; r < pl.constraints.rows.size(); ++r)
+      if (pl.constraints.active[r] != react::Active::None) {
+        ++active;
+        EXPECT_GE(pl.constraints.multiplier[r], 0.0);
+      }
+    EXPECT_GE(active, 1);
+    for (int a = 0; a < 2; ++a) EXPECT_LE(pl.axis[a]->terminal_residual.cwiseAbs().maxCoeff(), 1e-9);
+    // KKT of the two-axis problem, rebuilt from the per-axis problems, the rows and the
+    // offsets of the window onto the walk (window step i ends at walk + (moved - base))
+    const int n = int(pl.free_steps.size());
+    const int first = pl.free_steps.front();
+    std::vector<Eigen::Vector2d> offset;
+    for (std::size_t i = 0; i < lr.r.window_steps.size(); ++i)
+      offset.push_back(lr.walk.steps[std::size_t(lr.r.window_steps[i])].position.head<2>() - lr.r.window.steps[i].position.head<2>());
+    react::QpProblem J;
+    J.x_ref.resize(2 * n);
+    J.q.resize(2 * n);
+    J.M = Eigen::MatrixXd::Zero(4, 2 * n);
+    J.N.resize(4);
+    react::QpSolution s;
+    s.x.resize(2 * n);
+    s.lambda.resize(4);
+    s.mu = Eigen::VectorXd::Zero(2 * n);
+    s.active.assign(2 * n, react::Active::None);
+    for (int a = 0; a < 2; ++a) {
+      const auto& ap = *pl.axis[a];
+      J.x_ref.segment(a * n, n) = ap.problem.x_ref;
+      J.q.segment(a * n, n) = ap.problem.q;
+      J.M.block(2 * a, a * n, 2, n) = ap.problem.M;
+      J.N.segment(2 * a, 2) = ap.problem.N;
+      s.x.segment(a * n, n) = ap.solution.x;
+      s.lambda.segment(2 * a, 2) = ap.solution.lambda;
+    }
+    const std::size_t nr = pl.constraints.rows.size();
+    J.G = Eigen::MatrixXd::Zero(Eigen::Index(nr), 2 * n);
+    J.g_lo.resize(Eigen::Index(nr));
+    J.g_hi.resize(Eigen::Index(nr));
+    s.row_mu.resize(Eigen::Index(nr));
+    s.row_active = pl.constraints.active;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const auto& row = pl.constraints.rows[r];
+      double c = 0;
+      for (auto [k, sign] : {std::pair{row.step, 1.0}, std::pair{row.step - 1, -1.0}}) {
+        if (k >= first) J.G(Eigen::Index(r), k - first) += sign * row.n.x(), J.G(Eigen::Index(r), n + k - first) += sign * row.n.y();
+        else c += sign * row.n.dot(lr.r.window.steps[std::size_t(k)].position.head<2>());
+        c += sign * row.n.dot(offset[std::size_t(k)]);
+      }
+      J.g_lo(Eigen::Index(r)) = row.lo - c;
+      J.g_hi(Eigen::Index(r)) = row.hi - c;
+      s.row_mu(Eigen::Index(r)) = pl.constraints.multiplier[r];
+    }
+    EXPECT_LE(react::kkt_violation(J, s), 1e-9);
+    // KKT of this convex QP certifies the optimum (GeneralQp brute-forces the solver itself);
+    // and the constrained optimum costs more than the free one
+    const react::Placement& fp = *free_r.r.placement;
+    Eigen::VectorXd xf(2 * n);
+    xf << fp.axis[0]->solution.x, fp.axis[1]->solution.x;
+    EXPECT_GT(qp_cost(J, s.x), qp_cost(J, xf));
+  }
+}
+
+TEST(StepLimits, NoPlacementWithinTheLimitsIsANumericalError) {
+  const plan::Footsteps f = inward_walk(-0.45);
+  react::PlacementOptions opt;
+  EXPECT_NO_THROW(react::place_footsteps(f, opt));
+  // the width pinned to [min, min + 1 mm]: the feet cannot walk sideways to where the COG goes
+  opt.limits = default_limits();
+  opt.limits->max_width = opt.limits->min_width + 0.001;
+  try {
+    react::place_footsteps(f, opt);
+    FAIL() << "expected an infeasible placement";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("infeasible step constraints"), std::string::npos) << e.what();
   }
 }

@@ -73,6 +73,34 @@ TEST(ReplanAlloc, WarmReplannerDoesNotAllocate) {
   EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10 warm re-plans";
 }
 
+TEST(ReplanAlloc, WarmReplannerWithActiveStepLimitsDoesNotAllocate) {
+  // The COG moving fast to the right of a right stance foot: the free left foot would land
+  // across it, so the step limits are active and the two-axis QP runs every re-plan.
+  if (!GAITKIT_COUNT_MALLOC) GTEST_SKIP() << "malloc is owned by AddressSanitizer in this build: allocations not counted";
+  io::Json j = test::walk_json(4, "single");
+  for (auto& s : j["steps"]) s["side"] = s["side"] == "left" ? "right" : "left", s["position"][1] = -s["position"][1].get<double>();
+  j["start"]["com"] = {{"x", {0.0, 0.3}}, {"y", {-0.02, -0.45}}};
+  const plan::Footsteps f = test::footsteps(j);
+  react::PlacementOptions opt;
+  robot::Robot rob;
+  for (robot::Side s : robot::kSides) rob.foot(s).bounds_x = {-0.12, 0.12}, rob.foot(s).bounds_y = {-0.07, 0.07};
+  opt.limits = react::step_limits(rob);
+  react::Replanner r;
+  react::Placement out;
+  r.place(f, opt, out);
+  ASSERT_TRUE(out.constraints.coupled) << "the limits must be active for this test";
+  plan::Footsteps g = f;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 10; ++k) {
+    g.timing.first = 0.6 - 0.01 * k;
+    r.place(g, opt, out);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations in 10 warm re-plans with active step limits";
+  EXPECT_TRUE(out.constraints.coupled);
+  const react::Placement ref = react::place_footsteps(g, opt);
+  for (int a = 0; a < 2; ++a) EXPECT_EQ(out.axis[a]->solution.x, ref.axis[a]->solution.x);
+}
+
 TEST(ReplanAlloc, ReplannerEqualsOneShotAcrossShapes) {
   // Reusing one workspace over documents of different shapes (3, 4, 4 free steps, single
   // and double starts, bounded or not) gives bit-identical results to a fresh solve.

@@ -168,7 +168,7 @@ TEST(SweepShards, NoFallIsAnEmptyFallTime) {
     std::stringstream ss(rows[k]);
     for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
     if (rows[k].back() == ',') f.push_back("");
-    ASSERT_EQ(f.size(), 14u) << rows[k];
+    ASSERT_EQ(f.size(), 16u) << rows[k];
     if (f[9] == "1") {
       ++recovered;
       EXPECT_EQ(f[10], "") << rows[k];

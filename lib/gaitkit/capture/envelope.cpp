@@ -8,27 +8,32 @@ namespace gaitkit::capture {
 namespace {
 
 // The least (upper = false) or greatest (upper = true) positions on axis a of the steps up
-// to `last` that the reach allows; false when it allows none (max_step with fixed feet too far apart).
+// to `last` that the reach and the step limits allow; false when they allow none (fixed feet
+// too far apart, or a width the limits exclude).
 bool corner(const CaptureSchedule& s, int last, int a, bool upper, std::vector<double>& c) {
   c.resize(std::size_t(last) + 1);
   for (int k = 0; k <= last; ++k) c[std::size_t(k)] = s.feet[std::size_t(k)].range[a][upper ? 1 : 0];
-  if (!s.max_step) return true;
-  const double ms = *s.max_step;
-  // difference constraints |c_k - c_{k-1}| <= ms between each landing step and the one before
-  // it: tighten towards the lattice's greatest (least) element, a forward and a backward pass
+  // difference constraints lo_k <= c_k - c_{k-1} <= hi_k (ScheduleFoot::step) between each
+  // landing step and the one before it: a lattice; tighten towards its greatest (least)
+  // element, forward and backward passes until nothing changes
   const auto tighten = [&](double& x, double bound) {
     const double v = upper ? std::min(x, bound) : std::max(x, bound);
     const bool changed = v != x;
     x = v;
     return changed;
   };
-  const double sign = upper ? 1.0 : -1.0;
-  for (int pass = 0; pass < 4; ++pass) {
+  for (int pass = 0; pass < 2 * int(s.landings.size()) + 2; ++pass) {
     bool changed = false;
     for (int k : s.landings)
-      if (k <= last) changed |= tighten(c[std::size_t(k)], c[std::size_t(k) - 1] + sign * ms);
+      if (k <= last && k >= 1) {
+        const Interval& d = s.feet[std::size_t(k)].step[a];
+        changed |= tighten(c[std::size_t(k)], c[std::size_t(k) - 1] + d[upper ? 1 : 0]);
+      }
     for (auto it = s.landings.rbegin(); it != s.landings.rend(); ++it)
-      if (*it <= last) changed |= tighten(c[std::size_t(*it) - 1], c[std::size_t(*it)] + sign * ms);
+      if (*it <= last && *it >= 1) {
+        const Interval& d = s.feet[std::size_t(*it)].step[a];
+        changed |= tighten(c[std::size_t(*it) - 1], c[std::size_t(*it)] - d[upper ? 0 : 1]);
+      }
     if (!changed) break;
   }
   for (int k = 0; k <= last; ++k) {

@@ -72,6 +72,23 @@ CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& 
     const double d = limits.max_deviation ? *limits.max_deviation : INFINITY;
     for (int a = 0; a < 2; ++a) f.range[a] = {f.nominal(a) - d, f.nominal(a) + d};
   }
+  // the difference intervals of every landing step with the one before it
+  std::vector<react::StepRow> rows;
+  for (int k : s.landings) {
+    if (k < 1) continue;
+    auto& step = s.feet[std::size_t(k)].step;
+    if (limits.max_step) step = {Interval{-*limits.max_step, *limits.max_step}, Interval{-*limits.max_step, *limits.max_step}};
+    if (!limits.step_limits) continue;
+    rows.clear();
+    react::append_step_rows(*limits.step_limits, walk, k, rows);
+    for (const react::StepRow& r : rows)
+      for (int a = 0; a < 2; ++a) {
+        if (!(std::abs(std::abs(r.n(a)) - 1.0) <= 1e-12)) continue;  // not along axis a: left out
+        const double sign = r.n(a) > 0 ? 1.0 : -1.0;  // lo <= sign d_a <= hi
+        const Interval iv = sign > 0 ? Interval{r.lo, r.hi} : Interval{-r.hi, -r.lo};
+        step[a] = {std::max(step[a][0], iv[0]), std::min(step[a][1], iv[1])};
+      }
+  }
   return s;
 }
 

@@ -9,7 +9,12 @@
 //     walk (the reactive step's reach, --max-deviation), unless it lands within `lock` of t0
 //     (the swing foot lock: it lands where the walk has it); optionally also within
 //     `max_step` per axis of the step before it (a box about the stance foot over the
-//     robot's reach disc; the closed loop does not impose it);
+//     robot's reach disc, which contains the closed loop's reach polygon);
+//   - with `step_limits` (the closed loop's, react/step_limits.h), a landing step k also
+//     keeps the rows of the pair (k-1, k) whose normal is an axis (an unyawed stance foot:
+//     the width rows on y, the length rows on x) as intervals of c_k - c_{k-1} on that axis;
+//     rows along other directions (yawed feet) are left out: a relaxation, so the envelope
+//     stays an upper bound for every controller under the same limits;
 //   - the timing is the walk's, or, with `single_support` (the timing strategy's bounds), the
 //     single support of every step (the current one included) lasts anywhere in [lo, hi]
 //     (and ends after t0); a step then counts as moving when it could land `lock` after t0
@@ -25,6 +30,7 @@
 
 #include "gaitkit/plan/footsteps.h"
 #include "gaitkit/plan/plan.h"
+#include "gaitkit/react/step_limits.h"
 #include "gaitkit/robot/robot.h"
 
 namespace gaitkit::capture {
@@ -38,6 +44,8 @@ struct CaptureLimits {
   std::optional<double> max_step;
   double lock = 0.2;  ///< s: a step landing sooner than this after t0 cannot move
   int max_steps = 3;  ///< N_max: the largest number of steps the envelope considers
+  /// The closed loop's kinematic step limits (its SimConfig::step_limits); empty: none.
+  std::optional<react::StepLimits> step_limits;
   /// Step timing: each single support lasts anywhere in [lo, hi] s; empty: the walk's durations.
   std::optional<Interval> single_support;
 };
@@ -48,6 +56,9 @@ struct ScheduleFoot {
   std::array<Interval, 2> range{};  ///< per axis: where the foot can be (the nominal when it cannot move)
   double landing = 0;               ///< s; -inf when on the ground from the start
   bool moves = false;               ///< lands after t0, not locked, and may move
+  /// Per axis: the interval of (this foot - the foot before it) that max_step and the step
+  /// limits allow (+-inf where none).
+  std::array<Interval, 2> step{Interval{-INFINITY, INFINITY}, Interval{-INFINITY, INFINITY}};
 };
 
 /// A contact phase of the walk (a segment of its plan, not clipped to t0): the feet (walk
@@ -68,7 +79,7 @@ struct CaptureSchedule {
   std::vector<int> landings;                      ///< steps landing after t0, in order
   std::optional<Interval> single_support;         ///< CaptureLimits::single_support
   std::vector<ScheduleFoot> feet;                 ///< by walk step
-  std::optional<double> max_step;                 ///< CaptureLimits::max_step
+  std::optional<double> max_step;                 ///< CaptureLimits::max_step (also in ScheduleFoot::step)
 };
 
 /// The schedule of a rest walk (its analytic plan `plan`) on `robot` from t0 (inside the

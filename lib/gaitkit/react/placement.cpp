@@ -304,7 +304,9 @@ void Replanner::constrain(const plan::Footsteps& f, const PlacementOptions& opt,
     s.mu = js.mu.segment(a * n, n);
     s.active.assign(js.active.begin() + a * n, js.active.begin() + (a + 1) * n);
     s.iterations = js.iterations;
-    s.equality_residual = (ax->problem.M * s.x - ax->problem.N).cwiseAbs().maxCoeff();
+    s.equality_residual = 0;
+    for (Eigen::Index k = 0; k < rows; ++k)
+      s.equality_residual = std::max(s.equality_residual, std::abs(ax->problem.M.row(k).dot(s.x) - ax->problem.N(k)));
     row += int(rows);
   }
   sc.coupled = true;

@@ -410,7 +410,7 @@ void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
     if (k >= n || !extend_basis(w, k, c)) {
       if (w.kind[std::size_t(c)] == kEquality) throw_singular("foot-placement QP");
       // a fixed variable or row that depends on the other fixed ones: consistent, or no solution
-      w.r.head(k) = w.Qb.leftCols(k).transpose() * w.C.col(c);
+      w.r.head(k).noalias() = w.Qb.leftCols(k).transpose() * w.C.col(c);
       back_substitute(w, k, w.r);
       if (std::abs(w.r.head(k).dot(w.beta(w.active)) - w.beta(c)) > 1e-9 * (1 + std::abs(w.beta(c))))
         throw NumericalError("infeasible step constraints: the fixed steps and rows contradict each other");
@@ -426,7 +426,7 @@ void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
       for (int j = 0; j < i; ++j) v -= w.Rb(j, i) * w.w(j);
       w.w(i) = v / w.Rb(i, i);
     }
-    w.u = w.Qb.leftCols(k) * w.w.head(k);
+    w.u.noalias() = w.Qb.leftCols(k) * w.w.head(k);
     w.mu.head(k) = w.w.head(k);
     back_substitute(w, k, w.mu);
   }
@@ -449,10 +449,11 @@ void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
       const int k = int(w.active.size());
       const auto cp = w.C.col(pc);
       // z: c_p projected on the null space of the active normals; r: its coefficients on them
-      w.w.head(k) = w.Qb.leftCols(k).transpose() * cp;
-      w.z = cp - w.Qb.leftCols(k) * w.w.head(k);
-      w.r.head(k) = w.Qb.leftCols(k).transpose() * w.z;
-      w.z -= w.Qb.leftCols(k) * w.r.head(k);
+      w.w.head(k).noalias() = w.Qb.leftCols(k).transpose() * cp;
+      w.z = cp;
+      w.z.noalias() -= w.Qb.leftCols(k) * w.w.head(k);
+      w.r.head(k).noalias() = w.Qb.leftCols(k).transpose() * w.z;
+      w.z.noalias() -= w.Qb.leftCols(k) * w.r.head(k);
       w.r.head(k) += w.w.head(k);
       back_substitute(w, k, w.r);
       const double zc = w.z.dot(cp);
