@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(EXPAT REQUIRED)  # tests/test_mujoco_model.cpp: the exported MJCF is well-formed XML
 include(GoogleTest)
 # The helpers of tests/support, compiled once for all test executables.
 add_library(gaitkit_test_support STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
@@ -30,6 +31,9 @@ foreach(src IN LISTS GAITKIT_TEST_SOURCES)
   add_dependencies(${name} ${GAITKIT_TOOL_TARGETS})
   if(name STREQUAL "test_react")  # __float128 reference solution (GCC's libquadmath)
     target_link_libraries(${name} PRIVATE quadmath)
+  endif()
+  if(name STREQUAL "test_mujoco_model")  # a strict XML parser for the exported MJCF (libexpat1-dev)
+    target_link_libraries(${name} PRIVATE EXPAT::EXPAT)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()

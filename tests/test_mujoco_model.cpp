@@ -1,14 +1,18 @@
 // The MuJoCo model export (gait-robot describe --mjcf, sim/mjcf_export.h) and its loader
 // (sim/mujoco_model.h): the compiled model against gaitkit's robot document, the contract's
-// names, standing under the position actuators (contact forces, F/T wrenches, ZMP, IMU),
-// terrain boxes, errors, the committed data/robots/hrp2class.xml and JVRC-1.
+// names, the legs' collisions, well-formed XML, standing under the position actuators (contact
+// forces, F/T wrenches, ZMP, IMU), terrain boxes, errors, the committed
+// data/robots/hrp2class.xml and JVRC-1.
+#include <expat.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
+#include <set>
 
 #include "gaitkit/io/error.h"
 #include "gaitkit/robot/kinematics.h"
@@ -34,9 +38,10 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 fs::path data(const std::string& name) { return test::source_dir() / "data" / "robots" / name; }
 fs::path jvrc(const std::string& name) { return test::shared_dir() / "robots" / "jvrc1" / name; }
 
-// The command of data/robots/README.md (without -o), writing the MJCF to `out`.
-std::string hrp2_command(const fs::path& out) {
-  return q(tool("gait-robot")) + " describe " + q(data("hrp2class.urdf")) + " --posture " +
+// The command of data/robots/README.md (without -o), writing the MJCF to `out` (of `urdf`, a
+// variant of hrp2class.urdf).
+std::string hrp2_command(const fs::path& out, const fs::path& urdf = data("hrp2class.urdf")) {
+  return q(tool("gait-robot")) + " describe " + q(urdf) + " --posture " +
          q(data("hrp2class-walk-posture.json")) +
          " --foot r_foot --foot l_foot --ft r_foot_ft_sensor --ft l_foot_ft_sensor --step-cycle 0.8 --mjcf " + q(out);
 }
@@ -54,6 +59,7 @@ struct Standing {
   double imu_acc = 0;            // |imu_acceleration|, m/s^2
   int sole_points[2] = {0, 0};
   int other_points = 0;
+  int self_points = 0;           // largest number of robot-robot contacts over the run
   double step_us = 0;            // wall time of one mj_step, us
   double step_cpu_us = 0;        // process CPU time of one mj_step, us
   bool right_force_up = false;   // the right wrench's f_z is positive (ground pushing up)
@@ -69,7 +75,11 @@ Standing stand(const sim::MujocoModel& mm, double seconds) {
   const int steps = static_cast<int>(std::lround(seconds / m->opt.timestep));
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  for (int i = 0; i < steps; ++i) mj_step(m, d);
+  int self_points = 0;
+  for (int i = 0; i < steps; ++i) {
+    mj_step(m, d);
+    if (i % 100 == 0) self_points = std::max(self_points, sim::floor_contacts(m, d, x).self_points);
+  }
   const std::clock_t c1 = std::clock();
   const auto t1 = std::chrono::steady_clock::now();
   mj_forward(m, d);  // sensors and contacts of the final state
@@ -84,6 +94,7 @@ Standing stand(const sim::MujocoModel& mm, double seconds) {
   s.sole_points[0] = c.soles[0].points;
   s.sole_points[1] = c.soles[1].points;
   s.other_points = c.other_points;
+  s.self_points = std::max(self_points, c.self_points);
   const sim::Wrench wr = sim::ft_wrench(m, d, x, Side::Right), wl = sim::ft_wrench(m, d, x, Side::Left);
   s.ft_fz = wr.force.z() + wl.force.z();
   s.right_force_up = wr.force.z() > 0;
@@ -122,6 +133,86 @@ void expect_stands(const sim::MujocoModel& mm, double mass, double gravity) {
   EXPECT_EQ(s.sole_points[0], 4);
   EXPECT_EQ(s.sole_points[1], 4);
   EXPECT_EQ(s.other_points, 0);
+  EXPECT_EQ(s.self_points, 0);
+}
+
+// Which leg a body is on: 0 right, 1 left (an ancestor or self of that foot's sensor body and
+// not of the other's, or in its subtree), -1 the rest of the body.
+int leg_of(const mjModel* m, const sim::MujocoIndex& x, int body) {
+  auto ancestor_or_self = [&](int a, int b) {
+    for (; b > 0; b = m->body_parentid[b])
+      if (b == a) return true;
+    return false;
+  };
+  for (int i = 0; i < 2; ++i) {
+    const int own = x.sensor_body[std::size_t(i)], other = x.sensor_body[std::size_t(1 - i)];
+    if ((ancestor_or_self(body, own) && !ancestor_or_self(body, other)) || ancestor_or_self(own, body)) return i;
+  }
+  return -1;
+}
+
+bool can_collide(const mjModel* m, int a, int b) {
+  return (m->geom_contype[a] & m->geom_conaffinity[b]) || (m->geom_contype[b] & m->geom_conaffinity[a]);
+}
+
+// The legs' collisions (mjcf_export.h): every robot geom pair collides exactly when the two are
+// on opposite legs; the soles and the torso/arm geoms (contype 0, conaffinity 1) touch the world
+// only, as do the thighs and shanks besides the other leg; the other foot geoms touch the other
+// leg only; each of `bodies` (a leg's thigh, shank and foot, right then left) has a leg geom.
+void expect_leg_collisions(const sim::MujocoModel& mm, const std::vector<std::string>& bodies) {
+  const mjModel* m = mm.model.get();
+  const sim::MujocoIndex& x = mm.index;
+  int leg_pairs = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    const int bg = m->geom_bodyid[g];
+    if (bg == 0) continue;
+    const int side = leg_of(m, x, bg);
+    const bool sole = g == x.sole_geom[0] || g == x.sole_geom[1];
+    // the foot: the sensor body and the foot body it is fixed to (both models)
+    const bool foot = side >= 0 && (bg == x.sensor_body[std::size_t(side)] ||
+                                    bg == m->body_parentid[x.sensor_body[std::size_t(side)]]);
+    if (side < 0 || sole) {
+      EXPECT_EQ(m->geom_contype[g], 0) << g;
+      EXPECT_EQ(m->geom_conaffinity[g], 1) << g;
+    }
+    EXPECT_EQ(can_collide(m, g, x.floor_geom), side < 0 || sole || !foot) << mj_id2name(m, mjOBJ_BODY, bg) << " geom " << g;
+    for (int h = g + 1; h < m->ngeom; ++h) {
+      const int bh = m->geom_bodyid[h];
+      if (bh == 0) continue;
+      const int other = leg_of(m, x, bh);
+      const bool opposite = side >= 0 && other >= 0 && side != other && !sole && h != x.sole_geom[0] && h != x.sole_geom[1];
+      EXPECT_EQ(can_collide(m, g, h), opposite) << mj_id2name(m, mjOBJ_BODY, bg) << " / " << mj_id2name(m, mjOBJ_BODY, bh);
+      leg_pairs += opposite;
+    }
+  }
+  ASSERT_EQ(bodies.size(), 6u);
+  std::vector<int> leg_geoms;
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const int b = x.body(bodies[i]);
+    EXPECT_EQ(leg_of(m, x, b), i < 3 ? 0 : 1) << bodies[i];
+    int n = 0;
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == b && g != x.sole_geom[0] && g != x.sole_geom[1]) ++n;
+    EXPECT_GE(n, 1) << bodies[i] << " has no leg geom";
+  }
+  EXPECT_GE(leg_pairs, 9);   // thigh, shank, foot x the other leg's
+  EXPECT_LE(leg_pairs, 16);  // few candidate pairs (the torso and arms are tested against the world only)
+  EXPECT_EQ(m->nexclude, 0);  // no pair of opposite leg bodies touches at the posture
+  for (int g : x.sole_geom) {
+    EXPECT_EQ(m->geom_condim[g], 3);
+    EXPECT_TRUE(can_collide(m, g, x.floor_geom));
+  }
+}
+
+// Whether `text` is well-formed XML to expat (the parser of Python's ElementTree, stricter than
+// TinyXML and MuJoCo's own: "--" inside a comment is an error); the error otherwise.
+std::string xml_error(const std::string& text) {
+  XML_Parser p = XML_ParserCreate(nullptr);
+  std::string error;
+  if (XML_Parse(p, text.data(), static_cast<int>(text.size()), 1) != XML_STATUS_OK)
+    error = std::string(XML_ErrorString(XML_GetErrorCode(p))) + " at line " + std::to_string(XML_GetCurrentLineNumber(p));
+  XML_ParserFree(p);
+  return error;
 }
 
 }  // namespace
@@ -203,20 +294,8 @@ TEST(MujocoModel, ContractElementsAndParameters) {
   }
   EXPECT_EQ(moving, 30);
   EXPECT_EQ(m->nu, moving);
-  // Collisions: robot geoms touch the world geoms, never each other.
-  auto collide = [&](int a, int b) {
-    return (m->geom_contype[a] & m->geom_conaffinity[b]) || (m->geom_contype[b] & m->geom_conaffinity[a]);
-  };
-  int robot_geoms = 0;
-  for (int g = 0; g < m->ngeom; ++g) {
-    if (m->geom_bodyid[g] == 0) continue;
-    ++robot_geoms;
-    EXPECT_TRUE(collide(g, x.floor_geom)) << g;
-    for (int h = 0; h < m->ngeom; ++h)
-      if (m->geom_bodyid[h] != 0) EXPECT_FALSE(collide(g, h)) << g << " " << h;
-  }
-  EXPECT_GT(robot_geoms, 2);  // soles and the URDF's box/cylinder collisions of the other links
-  for (int g : x.sole_geom) EXPECT_EQ(m->geom_condim[g], 3);
+  // Collisions: the legs with each other and the world, the soles with the world.
+  expect_leg_collisions(mm, {"r_thigh", "r_shank", "r_foot", "l_thigh", "l_shank", "l_foot"});
   // Sensor kinds on the sites the contract names.
   EXPECT_EQ(m->sensor_type[x.force[0].id], mjSENS_FORCE);
   EXPECT_EQ(m->sensor_type[x.torque[1].id], mjSENS_TORQUE);
@@ -247,6 +326,78 @@ TEST(MujocoModel, TwoRunsAreIdentical) {
     return std::vector<double>(d->qpos, d->qpos + mm.model->nq);
   };
   EXPECT_EQ(run_once(), run_once());
+}
+
+// Legs crossing (hip rolls at their inward limits, the rest at the posture) touch each other:
+// robot-robot contacts, all between opposite legs, counted by floor_contacts as self_points;
+// none at the posture.
+TEST(MujocoModel, LegsCrossingTouchEachOther) {
+  const sim::MujocoModel mm = sim::load_mujoco_model(data("hrp2class.xml").string());
+  const mjModel* m = mm.model.get();
+  sim::MjDataPtr data = mm.make_data();
+  mjData* d = data.get();
+  EXPECT_EQ(sim::floor_contacts(m, d, mm.index).self_points, 0);
+  d->qpos[mm.index.actuator("r_hip_roll").qpos] = m->jnt_range[2 * mm.index.actuator("r_hip_roll").joint + 1];  // +0.35
+  d->qpos[mm.index.actuator("l_hip_roll").qpos] = m->jnt_range[2 * mm.index.actuator("l_hip_roll").joint];      // -0.35
+  mj_forward(m, d);
+  const sim::FloorContacts c = sim::floor_contacts(m, d, mm.index);
+  EXPECT_GT(c.self_points, 0);
+  int self = 0;
+  for (int k = 0; k < d->ncon; ++k) {
+    const int b1 = m->geom_bodyid[d->contact[k].geom1], b2 = m->geom_bodyid[d->contact[k].geom2];
+    if (b1 == 0 || b2 == 0) continue;
+    ++self;
+    EXPECT_EQ(leg_of(m, mm.index, b1) + leg_of(m, mm.index, b2), 1)
+        << mj_id2name(m, mjOBJ_BODY, b1) << " / " << mj_id2name(m, mjOBJ_BODY, b2);
+  }
+  EXPECT_EQ(self, c.self_points);
+}
+
+// The exported MJCF is well-formed XML for a strict parser: the committed model, and an export
+// of a robot whose name and file name hold "--" (both go into the header comment).
+TEST(MujocoModel, ExportIsWellFormedXml) {
+  ASSERT_NE(xml_error("<!-- gait-robot describe --mjcf -->\n<mujoco/>"), "");  // the parser is strict
+  EXPECT_EQ(xml_error(read_file(data("hrp2class.xml"))), "");
+  TempDir tmp;
+  std::string urdf = read_file(data("hrp2class.urdf"));
+  const std::string name = "<robot name=\"hrp2class\">";
+  ASSERT_NE(urdf.find(name), std::string::npos);
+  urdf.replace(urdf.find(name), name.size(), "<robot name=\"hrp2--class-\">");
+  write_file(tmp / "hrp2--class-.urdf", urdf);
+  const auto res = run(hrp2_command(tmp / "m.xml", tmp / "hrp2--class-.urdf") + " -o " + q(tmp / "robot.json"));
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const std::string xml = read_file(tmp / "m.xml");
+  EXPECT_EQ(xml_error(xml), "");
+  EXPECT_NE(xml.find("'hrp2- -class-' (hrp2- -class-.urdf)"), std::string::npos) << xml.substr(0, 300);
+}
+
+// Opposite leg bodies that touch at the posture are excluded, not a permanent self-contact:
+// hips 0.11 m apart overlap the thighs (radius 0.06 m) and the feet (0.14 m wide), not the
+// shanks (radius 0.05 m).
+TEST(MujocoModel, LegsTouchingAtThePostureAreExcluded) {
+  TempDir tmp;
+  std::string urdf = read_file(data("hrp2class.urdf"));
+  for (const auto& [from, to] : {std::pair{"xyz=\"0 -0.09 0\"", "xyz=\"0 -0.055 0\""}, std::pair{"xyz=\"0 0.09 0\"", "xyz=\"0 0.055 0\""}}) {
+    ASSERT_NE(urdf.find(from), std::string::npos) << from;
+    urdf.replace(urdf.find(from), std::strlen(from), to);
+  }
+  write_file(tmp / "narrow.urdf", urdf);
+  const auto res = run(hrp2_command(tmp / "narrow.xml", tmp / "narrow.urdf") + " -o " + q(tmp / "robot.json"));
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  const sim::MujocoModel mm = sim::load_mujoco_model((tmp / "narrow.xml").string());
+  const mjModel* m = mm.model.get();
+  std::set<std::set<std::string>> excluded;
+  for (int k = 0; k < m->nexclude; ++k) {
+    const int sig = m->exclude_signature[k];
+    excluded.insert({mj_id2name(m, mjOBJ_BODY, (sig >> 16) - 1), mj_id2name(m, mjOBJ_BODY, (sig & 0xFFFF) - 1)});
+  }
+  EXPECT_EQ(excluded, (std::set<std::set<std::string>>{{"r_thigh", "l_thigh"}, {"r_foot", "l_foot"}}));
+  const std::string xml = read_file(tmp / "narrow.xml");
+  EXPECT_TRUE(xml.find("(touching\n    at the posture): r_thigh with l_thigh") != std::string::npos ||
+              xml.find("(touching\n    at the posture): l_thigh with r_thigh") != std::string::npos)
+      << xml.substr(0, 2000);
+  const sim::MjDataPtr d = mm.make_data();
+  EXPECT_EQ(sim::floor_contacts(m, d.get(), mm.index).self_points, 0);
 }
 
 // ------------------------------------------------------------------------------------
@@ -475,4 +626,13 @@ TEST(MujocoJvrc1, ExportsAndStands) {
   const sim::MjDataPtr d = mm.make_data();
   EXPECT_LT((v3(d->subtree_com + 3 * mm.index.root_body) - r.com).norm(), 1e-6);
   expect_stands(mm, r.mass, r.gravity);
+  // The legs' meshes approximated: capsules on the thigh and shank links, a box on the foot.
+  expect_leg_collisions(mm, {"R_HIP_Y_S", "R_KNEE_S", "R_ANKLE_P_S", "L_HIP_Y_S", "L_KNEE_S", "L_ANKLE_P_S"});
+  const mjModel* m = mm.model.get();
+  for (const char* b : {"R_HIP_Y_S", "R_KNEE_S", "L_HIP_Y_S", "L_KNEE_S"})
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == mm.index.body(b)) EXPECT_EQ(m->geom_type[g], mjGEOM_CAPSULE) << b;
+  const std::string xml = read_file(tmp / "jvrc1.xml");
+  EXPECT_EQ(xml_error(xml), "");
+  EXPECT_NE(xml.find("R_HIP_Y_S (r 0.0539 m)"), std::string::npos);  // sqrt(I / m): 3 kg, 0.00871 kg m^2
 }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "gaitkit/control/estimator.h"
@@ -71,20 +72,26 @@ TEST(MujocoPlant, StandsWithConsistentSensors) {
 
 // The closed loop on the multibody robot walks a 6-step walk to the end without falling,
 // the estimated COG on the plan within 1 cm RMS and 2 cm at most, the measured ZMP inside
-// the support polygon in 98 % of the ticks (README states what this is against the targets);
-// two runs are byte-identical.
+// the support polygon in 98 % of the ticks (README states what this is against the targets),
+// the legs never touching each other; two runs are byte-identical.
 TEST(MujocoPlant, WalksDeterministically) {
   const robot::Robot robot = test::default_robot();
   const plan::Footsteps walk = test::walk(6);
   sim::SimConfig cfg;
   sim::ClosedLoop loop(walk, robot, cfg);
+  int self_contacts = 0;  // the most robot-robot contacts in a tick (the legs never touch)
   auto once = [&](std::vector<double>& trace) {
     sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
-    return loop.run(plant, std::nullopt, [&](const sim::Tick& t) { trace.push_back(t.x[0] + t.p[1] + t.right.force.z()); });
+    const sim::MujocoIndex index = sim::index_mujoco_model(plant.model(), model_path());
+    return loop.run(plant, std::nullopt, [&](const sim::Tick& t) {
+      trace.push_back(t.x[0] + t.p[1] + t.right.force.z());
+      self_contacts = std::max(self_contacts, sim::floor_contacts(plant.model(), plant.data(), index).self_points);
+    });
   };
   std::vector<double> a, b;
   const sim::SimResult r1 = once(a), r2 = once(b);
   EXPECT_EQ(a, b);
+  EXPECT_EQ(self_contacts, 0);
   EXPECT_EQ(r1.plant, "mujoco");
   std::printf("[ measured ] 6-step walk: recovered %d, COG tracking RMS %.4f m, max %.4f m, ZMP inside %.4f\n",
               int(r1.recovered), r1.com_tracking_rms, r1.com_tracking_max, r1.zmp_inside_support_fraction);
@@ -270,6 +277,57 @@ TEST(MujocoPlantCli, ModelErrorsExit2) {
     EXPECT_NE(r.err.find(c.start), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(tmp / "log.csv"));
   }
+}
+
+// A step across the stance foot: the first swing (left, step 2) lands 0.2 m to the right of
+// the right foot, the feedback strategy keeps the steps where they are. The swinging left leg
+// meets the right leg in that single support: robot-robot contacts between the two legs, the
+// plant's fall "self-contact" (fallen()), which is gait-sim's summary fall_reason.
+TEST(MujocoPlant, StepAcrossTheStanceFootIsASelfContact) {
+  const robot::Robot robot = test::default_robot();
+  io::Json doc = test::walk_json(4, "rest");
+  doc["com_height"] = 0.81;
+  doc["steps"][2]["position"] = {0.1, -0.29, 0.0};
+  const plan::Footsteps walk = test::footsteps(doc);
+  sim::SimConfig cfg;
+  cfg.strategy = sim::Strategy::Feedback;
+  sim::ClosedLoop loop(walk, robot, cfg);
+  sim::MujocoPlant plant(robot, model_path(), walk, cfg.dt, cfg.sensors);
+  const sim::MujocoIndex index = sim::index_mujoco_model(plant.model(), model_path());
+  std::set<std::string> touching;  // "body / body" of the robot-robot contacts
+  const sim::SimResult r = loop.run(plant, std::nullopt, [&](const sim::Tick&) {
+    const mjModel* m = plant.model();
+    const mjData* d = plant.data();
+    for (int k = 0; k < d->ncon; ++k) {
+      const int b1 = m->geom_bodyid[d->contact[k].geom1], b2 = m->geom_bodyid[d->contact[k].geom2];
+      if (b1 != 0 && b2 != 0)
+        touching.insert(std::string(mj_id2name(m, mjOBJ_BODY, b1)) + " / " + mj_id2name(m, mjOBJ_BODY, b2));
+    }
+  });
+  const double ss = test::ss_start(walk, 1);  // standing on the right foot (step 1), swinging step 2
+  std::string pairs;
+  for (const std::string& pair : touching) pairs += (pairs.empty() ? "" : ", ") + pair;
+  std::printf("[ measured ] step across the stance foot: %s at %.3f s (single support from %.3f s): %s\n",
+              r.fall_reason.c_str(), r.fall_time.value_or(-1), ss, pairs.c_str());
+  ASSERT_TRUE(r.fall_time.has_value());
+  EXPECT_EQ(r.fall_reason, "self-contact");
+  EXPECT_GT(*r.fall_time, ss);
+  EXPECT_LT(*r.fall_time, ss + 0.7);
+  EXPECT_EQ(plant.fallen().value_or(""), "self-contact");
+  ASSERT_FALSE(touching.empty());
+  for (const std::string& pair : touching)
+    EXPECT_TRUE(pair.rfind("l_", 0) == 0 ? pair.find(" / r_") != std::string::npos : pair.find(" / l_") != std::string::npos)
+        << pair;
+  // gait-sim's summary says it
+  test::TempDir tmp;
+  test::write_file(tmp / "cross.json", doc.dump());
+  const auto run = test::run(test::tool("gait-sim").string() + " run " + (tmp / "cross.json").string() + " --robot " +
+                             (test::source_dir() / "data/robots/robot.json").string() +
+                             " --strategy feedback --plant mujoco --model " + model_path() + " --summary -");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const io::Json summary = io::Json::parse(run.out);
+  EXPECT_EQ(summary["fall_reason"], "self-contact");
+  EXPECT_FALSE(summary["recovered"].get<bool>());
 }
 
 // JVRC-1 (../shared, read-only) walks the 6-step walk on the multibody plant: its model from

@@ -5,7 +5,9 @@
 #include <mujoco/mujoco.h>
 #include <tinyxml.h>  // TinyXML v1, the XML library of bookworm's urdfdom (see robot/sole.cpp)
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -79,7 +81,10 @@ bool simple_shape(const TiXmlElement* collision) {
   return v == "box" || v == "cylinder" || v == "sphere";
 }
 
-std::string mujoco_urdf(const std::string& text, const robot::Model& model, const std::set<std::string>& bare) {
+// The URDF as MuJoCo reads it: materials, transmissions, gazebo and sensor blocks, visuals
+// and the collisions MuJoCo cannot take (meshes: MuJoCo 2.2.2 rejects .dae, and they are often
+// not shipped) removed; the links that lost a mesh collision are added to `meshed`.
+std::string mujoco_urdf(const std::string& text, const robot::Model& model, std::set<std::string>& meshed) {
   TiXmlDocument doc;
   doc.Parse(text.c_str());
   TiXmlElement* root = doc.RootElement();
@@ -92,12 +97,13 @@ std::string mujoco_urdf(const std::string& text, const robot::Model& model, cons
       root->RemoveChild(n);  // materials, transmissions, gazebo, sensor, mujoco blocks
     } else if (kind == "link") {
       const char* name = e->Attribute("name");
-      const bool bare_link = name && bare.count(name);
       for (TiXmlNode* c = e->FirstChild(); c;) {
         TiXmlNode* next_c = c->NextSibling();
         const TiXmlElement* ce = c->ToElement();
         const std::string v = ce ? ce->Value() : "";
-        if (v == "visual" || (v == "collision" && (bare_link || !simple_shape(ce)))) e->RemoveChild(c);
+        const bool unusable = v == "collision" && !simple_shape(ce);
+        if (unusable && name) meshed.insert(name);
+        if (v == "visual" || unusable) e->RemoveChild(c);
         c = next_c;
       }
     }
@@ -150,7 +156,44 @@ FootParts foot_parts(const robot::Model& model, const robot::Robot& robot, Side 
   return p;
 }
 
-// --- 3. The MJCF -------------------------------------------------------------------------
+// --- 3. The legs' collisions ------------------------------------------------------------
+
+// contype / conaffinity bits: the world (floor, terrain), the right leg, the left leg. A pair of
+// geoms collides when the contype of either has a bit of the other's conaffinity.
+constexpr int kWorldBit = 1;
+constexpr std::array<int, 2> kLegBit{2, 4};  // by robot::index(Side)
+
+// Where a link is in the legs: side -1 for the rest of the body (pelvis, torso, arms, head).
+struct LegPart {
+  int side = -1;
+  bool foot = false;  ///< the foot link or a link of its subtree (the F/T sensor link)
+};
+
+int parent_link(const robot::Model& model, int link) {
+  const int j = model.links[link].parent_joint;
+  return j < 0 ? -1 : model.joints[j].parent;
+}
+
+// Each leg: the links from the foot up to, not including, the feet's lowest common ancestor
+// (the pelvis); the foot: the foot link and its subtree.
+std::vector<LegPart> leg_parts(const robot::Model& model, const std::array<FootParts, 2>& feet) {
+  const int r = feet[0].foot_link, l = feet[1].foot_link;
+  if (model.is_ancestor_or_self(r, l) || model.is_ancestor_or_self(l, r))
+    throw InputError(model.source + ": --mjcf: foot link '" + model.links[r].name + "' and foot link '" +
+                     model.links[l].name + "' are on one chain: no two legs");
+  int pelvis = l;
+  while (!model.is_ancestor_or_self(pelvis, r)) pelvis = parent_link(model, pelvis);
+  std::vector<LegPart> part(model.links.size());
+  for (int side = 0; side < 2; ++side) {
+    const int foot = feet[std::size_t(side)].foot_link;
+    for (int k = parent_link(model, foot); k != pelvis; k = parent_link(model, k)) part[std::size_t(k)] = {side, false};
+    for (std::size_t k = 0; k < model.links.size(); ++k)
+      if (model.is_ancestor_or_self(foot, int(k))) part[k] = {side, true};
+  }
+  return part;
+}
+
+// --- 4. The MJCF -------------------------------------------------------------------------
 
 struct Writer {
   const mjModel* m;
@@ -162,6 +205,9 @@ struct Writer {
   std::array<FootParts, 2> feet;
   int imu_link = -1;
   std::vector<std::vector<int>> children;  // body tree of m
+  std::vector<LegPart> part;               // by link (leg_parts)
+  std::set<std::string> meshed;            // links whose collision MuJoCo could not take (mujoco_urdf)
+  std::vector<std::string> capsules, boxes;  // leg links given an approximation, for the header comment
 
   double value(const char* joint) const {
     const int j = model.find_joint(joint);
@@ -202,9 +248,11 @@ struct Writer {
            {"diaginertia", nums(m->body_inertia + 3 * b, 3)}});
     }
     for (int j : joints) joint(e, j);
-    for (int g = 0; g < m->ngeom; ++g)
-      if (m->geom_bodyid[g] == b) geom(e, g);
     const int link = model.find_link(name);
+    bool shaped = false;
+    for (int g = 0; g < m->ngeom; ++g)
+      if (m->geom_bodyid[g] == b) shaped |= geom(e, g, link);
+    if (!shaped && link >= 0 && meshed.count(name) && part[std::size_t(link)].side >= 0) approximate(e, b, link);
     for (Side side : robot::kSides) {
       const FootParts& f = feet[robot::index(side)];
       if (link != f.sensor_link) continue;
@@ -235,19 +283,79 @@ struct Writer {
     e->SetAttribute("armature", format_number(opt.armature));
   }
 
-  void geom(TiXmlElement* body, int g) {
+  // The URDF's box, cylinder or sphere collision g (false for another kind, not written).
+  bool geom(TiXmlElement* body, int g, int link) {
     static const std::map<int, std::pair<const char*, int>> kTypes{{mjGEOM_BOX, {"box", 3}},
                                                                    {mjGEOM_CYLINDER, {"cylinder", 2}},
                                                                    {mjGEOM_SPHERE, {"sphere", 1}},
                                                                    {mjGEOM_CAPSULE, {"capsule", 2}},
                                                                    {mjGEOM_ELLIPSOID, {"ellipsoid", 3}}};
     const auto t = kTypes.find(m->geom_type[g]);
-    if (t == kTypes.end()) return;
-    add(body, "geom",
-        {{"type", t->second.first},
-         {"size", nums(m->geom_size + 3 * g, t->second.second)},
-         {"pos", nums(m->geom_pos + 3 * g, 3)},
-         {"quat", nums(m->geom_quat + 4 * g, 4)}});
+    if (t == kTypes.end()) return false;
+    leg_bits(add(body, "geom",
+                 {{"type", t->second.first},
+                  {"size", nums(m->geom_size + 3 * g, t->second.second)},
+                  {"pos", nums(m->geom_pos + 3 * g, 3)},
+                  {"quat", nums(m->geom_quat + 4 * g, 4)}}),
+             link);
+    return true;
+  }
+
+  // A leg geom collides with the other leg's; one of a foot with nothing else (the soles
+  // touch the world), one of the thighs and shanks with the world too.
+  void leg_bits(TiXmlElement* g, int link) const {
+    const LegPart p = link >= 0 ? part[std::size_t(link)] : LegPart{};
+    if (p.side < 0) return;  // the defaults: the world only
+    const int other = kLegBit[std::size_t(1 - p.side)];
+    g->SetAttribute("contype", kLegBit[std::size_t(p.side)]);
+    g->SetAttribute("conaffinity", p.foot ? other : kWorldBit | other);
+  }
+
+  // A leg link whose collision is a mesh: the foot link a box of the sole rectangle from the
+  // sole up to the ankle; a link between two leg joints (thigh, shank) a capsule from its
+  // origin to the next leg joint, of radius sqrt(I / m), I the link's inertia about that
+  // segment's direction through its COM: the thin-walled tube of that mass and inertia, the
+  // least radius that holds them (mass within r of the axis gives I <= m r^2), so the
+  // approximation does not make the legs thicker than the inertia says they are (the solid
+  // cylinder's sqrt(2 I / m), 0.077 m on JVRC-1's shank, made its knees touch on
+  // data/plans/turning.json). Nothing on a link whose next joint is within that radius of its
+  // origin (the hip and ankle housings, covered by the thigh's and shank's ends) or that has
+  // no mass.
+  void approximate(TiXmlElement* body, int b, int link) {
+    const LegPart p = part[std::size_t(link)];
+    const std::string name = model.links[std::size_t(link)].name;
+    if (p.foot) {
+      if (link != feet[std::size_t(p.side)].foot_link) return;
+      const robot::Foot& f = robot.foot(robot::kSides[std::size_t(p.side)]);
+      const Eigen::Isometry3d sole = f.sole_in_link();
+      const double h = std::max(f.ankle_height(), opt.sole_thickness);
+      leg_bits(add(body, "geom",
+                   {{"type", "box"},
+                    {"size", nums(Eigen::Vector3d(f.length / 2, f.width / 2, h / 2))},
+                    {"pos", nums(sole * Eigen::Vector3d(f.center.x(), f.center.y(), h / 2))},
+                    {"quat", quat_text(Eigen::Quaterniond(sole.linear()))}}),
+               link);
+      boxes.push_back(name);
+      return;
+    }
+    const int foot = feet[std::size_t(p.side)].foot_link;
+    for (int j : model.links[std::size_t(link)].child_joints) {
+      if (!model.is_ancestor_or_self(model.joints[std::size_t(j)].child, foot)) continue;
+      const Eigen::Vector3d end = model.joints[std::size_t(j)].origin.translation();
+      const double mass = m->body_mass[b];
+      if (!(mass > 0) || end.norm() == 0) return;
+      const Eigen::Matrix3d R = quat(m->body_iquat + 4 * b).toRotationMatrix();
+      const Eigen::Matrix3d inertia = R * vec3(m->body_inertia + 3 * b).asDiagonal() * R.transpose();
+      const Eigen::Vector3d u = end.normalized();
+      const double r = std::sqrt(u.dot(inertia * u) / mass);
+      if (!(r > 0) || end.norm() <= r) return;
+      const double fromto[6] = {0, 0, 0, end.x(), end.y(), end.z()};
+      leg_bits(add(body, "geom", {{"type", "capsule"}, {"size", format_number(r)}, {"fromto", nums(fromto, 6)}}), link);
+      std::ostringstream c;
+      c << name << " (r " << std::setprecision(3) << r << " m)";
+      capsules.push_back(c.str());
+      return;
+    }
   }
 
   void site(TiXmlElement* body, const std::string& name, const Eigen::Isometry3d& pose) {
@@ -273,13 +381,39 @@ struct Writer {
   }
 };
 
-std::string header_comment(const robot::Model& model, const robot::Robot& robot, const MjcfOptions& opt) {
+// `text` as the body of an XML comment: no "--" inside and no "-" at the end (XML 1.0, 2.5;
+// MuJoCo's parser accepts both, standard parsers such as expat and libxml2 do not).
+std::string comment_text(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    if (ch == '-' && !out.empty() && out.back() == '-') out += ' ';
+    out += ch;
+  }
+  if (!out.empty() && out.back() == '-') out += ' ';
+  return out;
+}
+
+// The items, comma-separated, three to a line of the comment after the first.
+std::string joined(const std::vector<std::string>& items, const std::string& none) {
+  std::string s;
+  for (std::size_t i = 0; i < items.size(); ++i) s += (i == 0 ? "" : i % 3 ? ", " : ",\n      ") + items[i];
+  return s.empty() ? none : s;
+}
+
+// Leg geoms of opposite legs that touch at the posture, as body pairs (excluded: a contact
+// there would be a permanent self-contact, not a fall).
+using BodyPairs = std::vector<std::pair<std::string, std::string>>;
+
+std::string header_comment(const robot::Model& model, const robot::Robot& robot, const MjcfOptions& opt,
+                           const Writer& w, const BodyPairs& excluded) {
+  std::vector<std::string> pairs;
+  for (const auto& [a, b] : excluded) pairs.push_back(a + " with " + b);
   std::ostringstream c;
   const auto& R = robot.foot(Side::Right);
   const auto& L = robot.foot(Side::Left);
   c << "\n  MuJoCo model of '" << robot.name << "' (" << robot::base_name(model.source) << ") for the gaitkit MuJoCo plant.\n"
-    << "  Generated by gaitkit " << gaitkit_version() << ", gait-robot describe --mjcf; the command is in\n"
-    << "  <custom><text name=\"gaitkit_command\"> below (an XML comment cannot hold two hyphens in a row).\n"
+    << "  Generated by gaitkit " << gaitkit_version() << ", gait-robot describe with its mjcf option; the command is\n"
+    << "  in <custom><text name=\"gaitkit_command\"> below (an XML comment cannot hold two hyphens in a row).\n"
     << "  Do not edit by hand: regenerate it (data/robots/README.md).\n\n"
     << "  Contract (lib/gaitkit/sim/mjcf_export.h; rf = right foot, lf = left foot):\n"
     << "  - free joint 'root' on the root link '" << model.links[model.root].name << "'. qpos0 is the posture '"
@@ -292,9 +426,20 @@ std::string header_comment(const robot::Model& model, const robot::Robot& robot,
     << " m), " << opt.sole_thickness << " m thick,\n"
     << "    bottom face on the sole plane, massless, on the F/T sensor link bodies (below the sensors):\n"
     << "    '" << robot.ft_sensor(Side::Right)->name << "', '" << robot.ft_sensor(Side::Left)->name << "'.\n"
-    << "  - collisions: world geoms (floor, terrain) contype 1 conaffinity 0; robot geoms (the soles and the\n"
-    << "    URDF's box/cylinder/sphere collisions of the other links) contype 0 conaffinity 1: the robot touches\n"
-    << "    the world only, never itself. Any contact of a non-sole geom with the world is a fall.\n"
+    << "  - collisions (contype / conaffinity): world geoms (floor, terrain) 1 / 0; the soles and the torso, arm\n"
+    << "    and head geoms (the URDF's box/cylinder/sphere collisions) 0 / 1: the world only. Each leg (the links\n"
+    << "    from the foot up to the pelvis) has its own bit, right 2, left 4: its thigh and shank geoms 2 / 5 and\n"
+    << "    4 / 3 (the world and the other leg), its foot geoms (the foot link's collision, not the sole) 2 / 4 and\n"
+    << "    4 / 2 (the other leg only). So the legs collide with each other and never with their own leg (parent,\n"
+    << "    child or any other link of it), the torso or the arms. Excluded pairs of opposite leg bodies (touching\n"
+    << "    at the posture): " << joined(pairs, "none") << ".\n"
+    << "    A contact of a non-sole geom with the world is a fall (body-contact), one between the legs too\n"
+    << "    (self-contact; sim::MujocoPlant::fallen).\n"
+    << "  - leg geoms approximated (the link's URDF collision is a mesh, which MuJoCo 2.2.2 cannot read or which\n"
+    << "    is not shipped): capsules from the link origin to the next leg joint, radius sqrt(I / m) of the\n"
+    << "    link's mass m and inertia I about that segment (the thin-walled tube: the least radius that holds\n"
+    << "    them):\n      " << joined(w.capsules, "none") << ";\n"
+    << "    boxes of the sole rectangle from the sole up to the ankle: " << joined(w.boxes, "none") << ".\n"
     << "  - sites: rf_sensor, lf_sensor (F/T frames); rf_sole_site, lf_sole_site (sole frames, z out of the\n"
     << "    sole); rf_foot_origin, lf_foot_origin (foot origins, sole axes); imu ('" << robot.imu->name << "').\n"
     << "  - sensors: rf_force, rf_torque, lf_force, lf_torque at rf_/lf_sensor (MuJoCo: site frame, force and\n"
@@ -320,7 +465,7 @@ std::string header_comment(const robot::Model& model, const robot::Robot& robot,
     << "  - floor: plane 'floor' on z = 0.\n"
     << "  Masses and inertias are the URDF's as MuJoCo's URDF reader takes them (principal axes), written at full\n"
     << "  precision; mass " << format_number(robot.mass) << " kg.\n";
-  return c.str();
+  return comment_text(c.str());
 }
 
 // <compiler>, <option>, <size>, <custom>, <default>: everything before the bodies.
@@ -437,17 +582,13 @@ std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& mod
   if (!robot.imu) throw InputError(where + "no IMU frame (give --imu LINK)");
 
   Writer w{nullptr, model, robot, opt, robot::joint_values(model, robot.posture), robot::leveled_root_pose(model, robot),
-           {}, model.find_link(robot.imu->name), {}};
+           {}, model.find_link(robot.imu->name), {}, {}, {}, {}, {}};
   const std::vector<Eigen::Isometry3d> T = robot::forward_kinematics(model, w.q);
-  std::set<std::string> bare;
-  for (Side side : robot::kSides) {
-    w.feet[robot::index(side)] = foot_parts(model, robot, side, T);
-    bare.insert(model.links[w.feet[robot::index(side)].foot_link].name);
-    bare.insert(model.links[w.feet[robot::index(side)].sensor_link].name);
-  }
+  for (Side side : robot::kSides) w.feet[robot::index(side)] = foot_parts(model, robot, side, T);
+  w.part = leg_parts(model, w.feet);
 
   // MuJoCo's reading of the URDF.
-  const MjModelPtr m0 = compile_mujoco_text(mujoco_urdf(urdf_text, model, bare), model.source);
+  const MjModelPtr m0 = compile_mujoco_text(mujoco_urdf(urdf_text, model, w.meshed), model.source);
   w.m = m0.get();
   const double mass = model.total_mass();
   if (std::abs(mj_getTotalmass(m0.get()) - mass) > 1e-9 * mass)
@@ -457,7 +598,6 @@ std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& mod
   for (int b = 1; b < m0->nbody; ++b) w.children[m0->body_parentid[b]].push_back(b);
 
   TiXmlDocument doc;
-  doc.InsertEndChild(TiXmlComment(header_comment(model, robot, opt).c_str()));
   TiXmlElement* mj = add(&doc, "mujoco", {{"model", robot.name.empty() ? "robot" : robot.name}});
   preamble(mj, robot, opt);
   TiXmlElement* world = add(mj, "worldbody");
@@ -467,8 +607,26 @@ std::string mjcf_from_urdf(const std::string& urdf_text, const robot::Model& mod
   const std::vector<double> ctrl = actuators(mj, w);
   sensors(mj);
 
-  // The keyframe: qpos0 of the compiled model (the posture, see the header) and its ctrl.
+  // The compiled model at qpos0 (the posture, see the header): the keyframe, and the pairs of
+  // robot bodies whose geoms touch there (only opposite legs can), excluded.
   const MjModelPtr m1 = compile_mujoco_text(print(doc), model.source + " (MJCF)");
+  const MjDataPtr d1(mj_makeData(m1.get()));
+  if (!d1) throw std::runtime_error(model.source + ": MuJoCo: cannot allocate mjData");
+  mj_forward(m1.get(), d1.get());
+  BodyPairs excluded;
+  for (int c = 0; c < d1->ncon; ++c) {
+    const int b1 = m1->geom_bodyid[d1->contact[c].geom1], b2 = m1->geom_bodyid[d1->contact[c].geom2];
+    const char* n1 = mj_id2name(m1.get(), mjOBJ_BODY, std::min(b1, b2));
+    const char* n2 = mj_id2name(m1.get(), mjOBJ_BODY, std::max(b1, b2));
+    if (b1 == 0 || b2 == 0 || !n1 || !n2) continue;  // the URDF's links are named
+    const std::pair<std::string, std::string> p{n1, n2};
+    if (std::find(excluded.begin(), excluded.end(), p) == excluded.end()) excluded.push_back(p);
+  }
+  if (!excluded.empty()) {
+    TiXmlElement* contact = mj->InsertAfterChild(world, TiXmlElement("contact"))->ToElement();
+    for (const auto& [a, b] : excluded) add(contact, "exclude", {{"body1", a}, {"body2", b}});
+  }
+  doc.InsertBeforeChild(mj, TiXmlComment(header_comment(model, robot, opt, w, excluded).c_str()));
   TiXmlElement* key = add(add(mj, "keyframe"), "key", {{"name", "init"}, {"qpos", nums(m1->qpos0, m1->nq)}});
   if (!ctrl.empty()) key->SetAttribute("ctrl", nums(ctrl.data(), static_cast<int>(ctrl.size())));
   const std::string out = print(doc);

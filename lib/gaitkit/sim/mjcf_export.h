@@ -3,8 +3,8 @@
 // --mjcf` writes and the MuJoCo plant loads (mujoco_model.h).
 //
 // How it is made: the URDF text is edited (a floating joint "root" from a "world" link to
-// the root link; <compiler fusestatic="false" inertiafromgeom="false">; visuals, mesh
-// collisions and every collision of the foot and F/T sensor links removed), compiled by
+// the root link; <compiler fusestatic="false" inertiafromgeom="false">; visuals and mesh
+// collisions removed), compiled by
 // MuJoCo's URDF reader, and the compiled model is written out as MJCF with every number at
 // full precision (shortest round-trip text, not MuJoCo's 6-digit mj_saveLastXML), then
 // compiled again and checked against gaitkit's reading of the URDF (mass to 1e-9
@@ -19,11 +19,26 @@
 //   key "init"    qpos = qpos0, qvel = 0, ctrl = the posture's joint values: the state to
 //                 reset to (mj_resetDataKeyframe; mj_resetData leaves ctrl = 0).
 //   rf_sole, lf_sole   box geoms on the F/T sensor link bodies: the sole rectangle, bottom
-//                 face on the sole plane, `sole_thickness` high, massless. Only they and the
-//                 other robot collision geoms (the URDF's box, cylinder and sphere
-//                 collisions of the other links) touch the world; robot geoms never collide
-//                 with each other (robot geoms contype 0 conaffinity 1, world geoms contype
-//                 1 conaffinity 0).
+//                 face on the sole plane, `sole_thickness` high, massless.
+//   collisions    contype / conaffinity bits: 1 the world, 2 the right leg, 4 the left leg (a
+//                 pair collides when either's contype has a bit of the other's conaffinity).
+//                 World geoms (floor, terrain) 1 / 0. The soles and the other links' geoms (the
+//                 URDF's box, cylinder and sphere collisions of torso, arms, head) 0 / 1: the
+//                 world only. A leg is the links from the foot link up to, not including, the
+//                 feet's lowest common ancestor (the pelvis); its foot the foot link and its
+//                 subtree. Thigh and shank geoms: 2 / 5 (right), 4 / 3 (left): the world and the
+//                 other leg; foot geoms (the foot link's collision shapes, which the sole stands
+//                 for on the ground): 2 / 4, 4 / 2: the other leg only. So the legs collide with
+//                 each other, never with their own leg (parent, child or any other link) nor the
+//                 torso or arms (few candidate pairs: right x left leg geoms). A leg link whose
+//                 URDF collision is a mesh (JVRC-1's; MuJoCo 2.2.2 reads no .dae) is approximated:
+//                 the foot link by a box of the sole rectangle from the sole up to the ankle, a
+//                 link between two leg joints by a capsule from its origin to the next leg joint
+//                 of radius sqrt(I / m) (the thin-walled tube of the link's mass and inertia I
+//                 about that segment: the least radius holding them); links whose next joint is
+//                 within that radius (hip and ankle housings) get none. Pairs of opposite leg bodies whose geoms touch at the
+//                 posture are excluded (<contact><exclude>; none on the HRP-2-class model or
+//                 JVRC-1) and named in the header comment, as are the approximations.
 //   sites         rf_sensor, lf_sensor at the F/T sensor frames (link origins, link axes);
 //                 rf_sole_site, lf_sole_site at the sole frames (sole axes: z out of the
 //                 sole); rf_foot_origin, lf_foot_origin at the foot origins (robot.h, the
@@ -44,9 +59,12 @@
 //   contacts      condim 3, friction (sliding) 1, torsional 0.005, rolling 0.0001,
 //                 solref 0.02 1, solimp 0.9 0.95 0.001 (MuJoCo's defaults).
 //
+// The header comment is well-formed XML (no "--" in it, which MuJoCo accepts and expat or
+// libxml2 reject).
+//
 // Errors (InputError, one line): "<urdf>: --mjcf: ..." for a robot without an F/T sensor
-// frame on each foot, an F/T frame not rigidly attached to its foot, no IMU frame, a link
-// named "world" or a joint named "root"; "<urdf>: MuJoCo: <message>" when MuJoCo rejects
+// frame on each foot, an F/T frame not rigidly attached to its foot, feet on one chain, no
+// IMU frame, a link named "world" or a joint named "root"; "<urdf>: MuJoCo: <message>" when MuJoCo rejects
 // the URDF; "<urdf>: MuJoCo reads ..." when its reading differs from gaitkit's.
 #include <string>
 #include <utility>

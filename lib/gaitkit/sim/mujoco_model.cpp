@@ -331,6 +331,7 @@ FloorContacts floor_contacts(const mjModel* m, const mjData* d, const MujocoInde
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
     const bool world1 = m->geom_bodyid[con.geom1] == 0, world2 = m->geom_bodyid[con.geom2] == 0;
+    if (!world1 && !world2) ++out.self_points;
     if (world1 == world2) continue;
     mjtNum f6[6];
     mj_contactForce(m, d, c, f6);

@@ -141,9 +141,11 @@ struct FloorContacts {
   std::array<ContactPatch, 2> soles;  ///< rf_sole, lf_sole
   ContactPatch total;                 ///< every robot geom
   int other_points = 0;               ///< contacts of robot geoms other than the soles (a fall)
+  int self_points = 0;                ///< contacts between two robot geoms (the legs; a fall)
 };
 
-/// The robot's contacts with the world geoms, from mj_contactForce (ground truth).
+/// The robot's contacts with the world geoms, from mj_contactForce (ground truth), and the
+/// number of its contacts with itself.
 FloorContacts floor_contacts(const mjModel* m, const mjData* d, const MujocoIndex& index);
 
 }  // namespace gaitkit::sim

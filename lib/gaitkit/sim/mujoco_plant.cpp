@@ -128,7 +128,8 @@ struct MujocoPlant::Impl {
   Wrench ft_right, ft_left;
   Eigen::Vector3d imu_acc = Eigen::Vector3d::Zero();
   Eigen::Quaterniond imu_quat = Eigen::Quaterniond::Identity();
-  int other_contacts = 0;
+  int other_contacts = 0;  ///< of the last step: robot geoms other than the soles with the world
+  int self_contacts = 0;   ///< robot geoms with robot geoms (the legs)
   void latch_sensors() {
     const mjModel* M = mm.model.get();
     ft_right = ft_wrench(M, d.get(), mm.index, robot::Side::Right);
@@ -479,7 +480,7 @@ void MujocoPlant::reset(const plan::Footsteps& walk, const plan::Plan& plan) {
   mj_forward(M, s.d.get());
   s.latch_sensors();
   s.imu_over_step(true);
-  s.other_contacts = 0;
+  s.other_contacts = s.self_contacts = 0;
   for (int a = 0; a < 2; ++a) s.xr[a] = p0.axis[a].x, s.vr[a] = p0.axis[a].v;
   s.zf = p0.com_z, s.vz = 0;
   s.pelvis_z0 = s.d->xpos[3 * s.mm.index.root_body + 2];
@@ -598,6 +599,7 @@ void MujocoPlant::advance(const ZmpCommand& cmd, const Eigen::Vector3d& push) {
   s.latch_sensors();  // what acted over the step (the forward pass inside mj_step)
   const FloorContacts fc = floor_contacts(M, D, s.mm.index);
   s.other_contacts = fc.other_points;
+  s.self_contacts = fc.self_points;
   // the new state's kinematics and COM velocities, for the truth and the COG estimate
   mj_kinematics(M, D);
   mj_comPos(M, D);
@@ -620,6 +622,7 @@ std::optional<std::string> MujocoPlant::fallen() const {
   const mjData* D = s.d.get();
   if (D->xpos[3 * s.mm.index.root_body + 2] < s.pelvis_z0 - 0.15) return "pelvis-drop";
   if (s.other_contacts > 0) return "body-contact";
+  if (s.self_contacts > 0) return "self-contact";
   return std::nullopt;
 }
 

@@ -51,8 +51,11 @@
 //                  its velocity by differences.
 // A push acts at the root body at the push height (xfrc_applied, with the moment of the
 // offset). Ground truth for the log: the subtree COM of the root body and its velocity, the
-// centre of pressure of the floor contacts. A physical fall (pelvis 0.15 m below its start,
-// or a contact of a body other than the soles) is reported through fallen().
+// centre of pressure of the floor contacts. A physical fall is reported through fallen(),
+// checked in this order after each step: "pelvis-drop" (the pelvis 0.15 m below its start),
+// "body-contact" (a robot geom other than the soles touching the world: floor, terrain),
+// "self-contact" (two robot geoms touching: in gait-robot's models the legs, e.g. a step
+// across the stance foot; mjcf_export.h). The summary's fall_reason is that string.
 #include <memory>
 #include <optional>
 #include <string>

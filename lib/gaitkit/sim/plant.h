@@ -75,7 +75,7 @@ class Plant {
   /// "lipm", "mujoco": for the summary and the sidecar.
   virtual const char* name() const = 0;
   /// A physical fall the plant can tell (a multibody robot: a body other than the soles on
-  /// the ground), as a reason; the LIPM cannot fall physically.
+  /// the ground, or its legs touching each other), as a reason; the LIPM cannot fall physically.
   virtual std::optional<std::string> fallen() const { return std::nullopt; }
   /// An independent copy at the same state (a sweep finishes copies of one undisturbed
   /// start); it keeps realising the walk it was told to follow until the next follow().
