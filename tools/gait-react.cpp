@@ -64,7 +64,9 @@ int main(int argc, char** argv) {
         "violations are warnings and go into the \"feasibility\" block of -o; --strict makes them exit 3.\n"
         "Step limits: the moved steps keep the kinematic step limits of --robot (else of the default sole) as\n"
         "constraints of the QP: no crossing, no overlapping soles, max step length and width (robot document:\n"
-        "min_step_width, max_step_length, max_step_width, max_step). When no placement meets them, exit 3.\n"
+        "min_step_width, max_step_length, max_step_width, max_step). With --push, when no placement meets\n"
+        "them (or --max-deviation) for the whole shift, the step takes the largest share that has one, as\n"
+        "gait-sim's controller does (\"step_share\" of \"reaction\"; 0: no step, the feedback keeps it all).\n"
         "(With --method preview the ZMP checked is the analytic solution's, not the preview controller's.)\n"};
     io::cli::setup(app, "gait-react");
     std::string input, output = "-", trajectory, terminal = "foot", weights, axes = "x,y", method = "analytic";
@@ -180,7 +182,7 @@ int main(int argc, char** argv) {
       const react::PushReaction r = io::for_flag("--at", [&] {  // --weights: the window's free steps
         return io::for_flag<react::WeightsError>("--weights", [&] {
           return timing ? sim::react_to_push_timed(steps, current, at, push, ropt, ctx)
-                        : react::react_to_push(steps, current, at, push, ropt);
+                        : sim::react_to_push_within_reach(steps, current, at, push, ropt);
         });
       });
       doc = plan::footsteps_to_json(r.walk, source.extra);

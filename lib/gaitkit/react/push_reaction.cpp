@@ -186,23 +186,27 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
   return r;
 }
 
-PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
-                           const PushReactionOptions& opt) {
+PushSelection select_push(const plan::Plan& plan, double t, const EstimatedPush& push, const PushReactionOptions& opt) {
   check_inside_walk(plan, t);
   const plan::PlanState ideal = plan.at(t);
   const plan::Segment& seg = plan.segments()[ideal.segment];
   const Eigen::Vector3d zmp(ideal.axis[0].p, ideal.axis[1].p, seg.spec.zmp_start.z());
-  const Eigen::Vector2d p_dis = control::zmp_disturbance(push.point, zmp, push.force, opt.mass, plan.gravity());  // E11
-  std::array<control::Selection, 2> sel;
-  std::array<Eigen::Vector2d, 2> shift;
+  PushSelection s;
+  s.p_dis = control::zmp_disturbance(push.point, zmp, push.force, opt.mass, plan.gravity());  // E11
   for (int a = 0; a < 2; ++a) {
     const Eigen::Vector2d& d = push.disturbance[a];
-    sel[a] = control::select(d(0), d(1), p_dis(a), seg.spec.omega, opt.support[a][0], opt.support[a][1]);  // E12
-    shift[a] = sel[a].alpha * d;
+    s.selection[a] = control::select(d(0), d(1), s.p_dis(a), seg.spec.omega, opt.support[a][0], opt.support[a][1]);  // E12
+    s.shift[a] = s.selection[a].alpha * d;
   }
-  PushReaction r = reactive_step(walk, plan, t, shift, opt);
-  r.p_dis = p_dis;
-  r.selection = sel;
+  return s;
+}
+
+PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
+                           const PushReactionOptions& opt) {
+  const PushSelection s = select_push(plan, t, push, opt);
+  PushReaction r = reactive_step(walk, plan, t, s.shift, opt);
+  r.p_dis = s.p_dis;
+  r.selection = s.selection;
   return r;
 }
 
@@ -254,6 +258,9 @@ io::Json push_reaction_to_json(const PushReaction& r, const plan::Footsteps& ref
                        {"position", {r.walk.steps[i].position.x(), r.walk.steps[i].position.y()}},
                        {"delta", {r.deltas[i](0), r.deltas[i](1)}}});
   j["modified_steps"] = steps;
+  // the share of the shift the reactive step took (< 1: the bounds or the step limits left
+  // no placement for all of it; 0 with stepped false: none at all, the feedback keeps it)
+  j["step_share"] = r.share;
   j["window_steps"] = r.window_steps;
   if (r.placement) j["window_qp"] = placement_to_json(*r.placement, r.window);
   if (r.timing)

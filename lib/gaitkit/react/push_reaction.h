@@ -86,6 +86,17 @@ PushReaction reactive_walk(const plan::Footsteps& walk, const plan::Plan& plan, 
 void replan_trajectory(PushReaction& r, const plan::Footsteps& walk, const plan::Plan& plan,
                        const std::array<Eigen::Vector2d, 2>& shift);
 
+/// What (26)-(28) make of an estimated push at t: the ZMP disturbance, the selector per axis
+/// and the shift the reactive step is handed (alpha times the disturbance, ERRATA E12).
+struct PushSelection {
+  Eigen::Vector2d p_dis = Eigen::Vector2d::Zero();
+  std::array<control::Selection, 2> selection;
+  std::array<Eigen::Vector2d, 2> shift;
+};
+PushSelection select_push(const plan::Plan& plan, double t, const EstimatedPush& push, const PushReactionOptions& opt);
+
+/// select_push, then the reactive step for the whole shift (NumericalError when the QP has
+/// no solution; sim::react_to_push_within_reach takes the largest share that has one).
 PushReaction react_to_push(const plan::Footsteps& walk, const plan::Plan& plan, double t, const EstimatedPush& push,
                            const PushReactionOptions& opt);
 

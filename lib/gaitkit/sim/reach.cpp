@@ -55,4 +55,24 @@ std::optional<react::PushReaction> reactive_step_within_reach(const plan::Footst
   return r;
 }
 
+react::PushReaction react_to_push_within_reach(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                                               const react::EstimatedPush& push, const react::PushReactionOptions& opt) {
+  react::check_walking_at(plan, t);
+  const react::PushSelection s = react::select_push(plan, t, push, opt);
+  const bool moves = s.shift[0].norm() != 0 || s.shift[1].norm() != 0;
+  std::optional<react::PushReaction> r;
+  if (moves) r = reactive_step_within_reach(walk, plan, t, s.shift, opt);
+  if (!r) {  // all to the feedback: the walk as it is
+    r.emplace();
+    r->t = t;
+    r->walk = walk;
+    r->trajectory = plan;
+    r->deltas.assign(walk.steps.size(), Eigen::Vector2d::Zero());
+    r->share = moves ? 0.0 : 1.0;
+  }
+  r->p_dis = s.p_dis;
+  r->selection = s.selection;
+  return *r;
+}
+
 }  // namespace gaitkit::sim

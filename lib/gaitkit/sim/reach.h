@@ -19,4 +19,10 @@ std::optional<react::PushReaction> reactive_step_within_reach(const plan::Footst
                                                               double t, const std::array<Eigen::Vector2d, 2>& shift,
                                                               const react::PushReactionOptions& opt);
 
+/// react::select_push, then the reactive step within reach for its shift: the largest
+/// feasible share, or, when none is, the walk unchanged (stepped false, share 0, the
+/// trajectory the plan), as the closed loop does.
+react::PushReaction react_to_push_within_reach(const plan::Footsteps& walk, const plan::Plan& plan, double t,
+                                               const react::EstimatedPush& push, const react::PushReactionOptions& opt);
+
 }  // namespace gaitkit::sim

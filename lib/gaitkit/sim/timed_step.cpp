@@ -108,7 +108,7 @@ std::optional<TimedStep> adapt_step_timing(const plan::Footsteps& walk0, const p
 react::PushReaction react_to_push_timed(const plan::Footsteps& walk, const plan::Plan& plan, double t,
                                         const react::EstimatedPush& push, const react::PushReactionOptions& opt,
                                         const StepTimingContext& ctx) {
-  react::PushReaction r = react::react_to_push(walk, plan, t, push, opt);
+  react::PushReaction r = react_to_push_within_reach(walk, plan, t, push, opt);
   std::array<Eigen::Vector2d, 2> shift;
   for (int a = 0; a < 2; ++a) shift[a] = r.selection[a].alpha * push.disturbance[a];
   if (!r.stepped) return r;  // all feedback: no step whose timing could change
