@@ -1,7 +1,7 @@
 // libFuzzer harness: push documents (gaitkit.push/1), both forms.
 //   io::parse_document(schema "push")
 //     -> react::estimated_push_from_document(doc, t) at a few times (gait-react --push)
-//     -> sim::sim_push_from_document(doc, path, plan) (gait-sim --push), then force(t),
+//     -> sim::sim_push_from_document(doc, path, plan) (gait-sim --push), then applied_force(k, dt),
 //        impulse() and sim_push_to_json.
 //
 // Input: the JSON document, optionally followed by a NUL byte and the text of a profile
@@ -89,7 +89,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   fuzz::expected_errors_only([&] {
     const sim::SimPush p = sim::sim_push_from_document(doc, path, walk_plan());
-    for (double t : {p.onset, p.onset + 0.5 * p.duration, p.onset + p.duration, p.onset - 1.0}) (void)p.force(t);
+    constexpr double dt = 0.001;  // the periods holding these times (the onset is in the walk: t >= 0)
+    for (double t : {p.onset, p.onset + 0.5 * p.duration, p.onset + p.duration})
+      if (t >= 0 && t < 1e9) (void)p.applied_force(std::size_t(t / dt), dt);
     (void)p.impulse();
     (void)sim::sim_push_to_json(p).dump();
   });

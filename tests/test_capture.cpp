@@ -69,19 +69,20 @@ TEST(CapturePoint, PushShiftIsWhatTheLipmPlantApplies) {
       plant.reset(walk, plan);  // the initial rest: both feet, the ZMP at 0 inside them
       const double w = plan.segments().front().spec.omega;
       const capture::PushLoad load = capture::sampled_push_load(push, dt, the_robot().mass, w);
-      EXPECT_NEAR(load.t_begin, profile == sim::Profile::Rectangle && onset == 0.2 ? 0.2 : 0.201, 1e-12);
+      // the first period with force is the one holding the onset (its share of the push;
+      // also for the half-sine, whose mean over its first period is not zero)
+      EXPECT_NEAR(load.t_begin, 0.2, 1e-12);
       EXPECT_GT(load.t_end, onset + 0.099);
       std::array<double, 2> xi0{};
       const int n = 400;
       for (int k = 0; k < n; ++k) {
-        const double t = k * dt;
         if (k == int(std::llround(load.t_begin / dt)))
           for (int a = 0; a < 2; ++a) xi0[a] = plant.truth().x[a] + plant.truth().v[a] / w;
         sim::ZmpCommand cmd;
         cmd.held = true;
         cmd.p = {0.0, 0.0};
-        plant.measure(push.force(t));
-        plant.advance(cmd, push.force(t));
+        plant.measure(push.applied_force(std::size_t(k), dt));
+        plant.advance(cmd, push.applied_force(std::size_t(k), dt));
       }
       const double t_end = n * dt;
       for (int a = 0; a < 2; ++a) {
@@ -154,12 +155,12 @@ struct Brute {
     const std::vector<double> land = sim::landing_times(plan, n);
     // the first push tick and the steps landing after it
     std::int64_t k0 = 0;
-    while (push.force(double(k0) * dt).head<2>().norm() == 0 && double(k0) * dt < push.onset + 1) ++k0;
+    while (push.applied_force(std::size_t(k0), dt).head<2>().norm() == 0 && double(k0) * dt < push.onset + 1) ++k0;
     if (double(k0) * dt >= push.onset + 1) k0 = std::int64_t(std::ceil(push.onset / dt - 1e-9));
     const double t0 = double(k0) * dt;
     std::int64_t k_end = k0;
     for (std::int64_t j = k0; double(j) * dt < push.end() + 2 * dt; ++j)
-      if (push.force(double(j) * dt).head<2>().norm() > 0) k_end = j + 1;
+      if (push.applied_force(std::size_t(j), dt).head<2>().norm() > 0) k_end = j + 1;
     std::vector<int> landings;
     for (std::size_t s = 2; s < n; ++s)
       if (land[s] > t0 + 1e-9) landings.push_back(int(s));
@@ -206,7 +207,7 @@ struct Brute {
             feet = sim::feet_in_contact(pl.segments()[sg], sg, n);
           }
           const auto b = bounds(feet);
-          const double f = push.force(t)(a) / (m * w * w);
+          const double f = push.applied_force(std::size_t(j), dt)(a) / (m * w * w);
           if (zmp) {
             const double p = zmp(t, b[0], b[1]);
             xi[0] = (p - f) + (xi[0] - (p - f)) * e;

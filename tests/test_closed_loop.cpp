@@ -1,12 +1,15 @@
 // The closed loop (sim/closed_loop.h) on the LIPM plant: feedback poles, estimator,
-// selector (E12), stepping rules, strategies, determinism.
+// selector (E12), stepping rules, strategies, determinism; the push it applies (the
+// profile's mean over each control period), on the LIPM and the multibody plant.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 
 #include "gaitkit/sim/closed_loop.h"
+#include "gaitkit/sim/plant_choice.h"
 #include "gaitkit/sim/sweep.h"
 #include "support/sim_runs.h"
 
@@ -175,3 +178,161 @@ TEST(SimStrategies, CombinedRecoversWhereFeedbackAloneFalls) {
   EXPECT_TRUE(none.fall_time.has_value());
 }
 
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Pushes at 30 deg (both horizontal components), with the impulse each must deliver worked
+// out from its definition: onsets the 3.0500000000000003 (= 3050 dt as the loop
+// computes it, its end an ulp past the tick at 3.15 s: sampled at the ticks, the rectangle
+// was pushed on 101 of them), on the tick grid (3.2 = 3200 dt) and between ticks;
+// durations 0.1, 0.05, 0.0125 and 0.0105 s (not a multiple of dt); a rectangle (peak x
+// duration), a half-sine (2 / pi x peak x duration) and a series (its trapezoids; linear
+// between samples, starting with a jump 10 % of the duration after the onset, a vertical
+// component too).
+struct ImpulseCase {
+  sim::SimPush push;
+  Eigen::Vector3d expected;
+};
+
+std::vector<ImpulseCase> impulse_cases() {
+  const double dir = 30 * kPi / 180, peak = 240;
+  const Eigen::Vector3d u(std::cos(dir), std::sin(dir), 0.0);
+  std::vector<ImpulseCase> cases;
+  for (double onset : {3.0500000000000003, 3.2, 3.12345678})
+    for (double d : {0.1, 0.05, 0.0125, 0.0105}) {
+      sim::SimPush p;
+      p.onset = onset;
+      p.duration = d;
+      p.magnitude = peak;
+      p.direction = dir;
+      cases.push_back({p, peak * d * u});
+      p.profile = sim::Profile::HalfSine;
+      cases.push_back({p, 2 / kPi * peak * d * u});
+      p.profile = sim::Profile::Series;
+      p.series = {{0.1 * d, 80, -40, 20}, {0.35 * d, 250, 60, -10}, {0.7 * d, 150, 120, 0}, {d, 0, 30, 5}};
+      Eigen::Vector3d J = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i + 1 < p.series.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+          J(a) += 0.5 * (p.series[i + 1][0] - p.series[i][0]) * (p.series[i][a + 1] + p.series[i + 1][a + 1]);
+      cases.push_back({p, J});
+    }
+  return cases;
+}
+
+// The profile at an instant as gaitkit.push/1 describes it, the reference the period means
+// are checked against: rectangle and half-sine on [onset, onset + duration), a series
+// linear between its samples (times from the onset) and zero outside them.
+Eigen::Vector3d profile_at(const sim::SimPush& p, double t) {
+  const double tau = t - p.onset;
+  if (p.profile == sim::Profile::Series) {
+    const auto& s = p.series;
+    for (std::size_t i = 0; i + 1 < s.size(); ++i)
+      if (tau >= s[i][0] && tau < s[i + 1][0]) {
+        const double f = (tau - s[i][0]) / (s[i + 1][0] - s[i][0]);
+        const Eigen::Vector3d a(s[i][1], s[i][2], s[i][3]), b(s[i + 1][1], s[i + 1][2], s[i + 1][3]);
+        return (1 - f) * a + f * b;
+      }
+    return Eigen::Vector3d::Zero();
+  }
+  if (tau < 0 || tau >= p.duration) return Eigen::Vector3d::Zero();
+  const double shape = p.profile == sim::Profile::Rectangle ? 1.0 : std::sin(kPi * tau / p.duration);
+  return p.magnitude * shape * Eigen::Vector3d(std::cos(p.direction), std::sin(p.direction), 0.0);
+}
+
+// Int_{t0}^{t1} profile / dt by Gauss-Legendre (3 nodes on each of 64 pieces of every
+// stretch between the profile's breakpoints, so that no jump or kink falls inside a piece:
+// exact for the linear pieces, ~1e-14 relative for the sine).
+Eigen::Vector3d quadrature_mean(const sim::SimPush& p, double t0, double t1, double dt) {
+  std::vector<double> cuts{t0, t1};
+  std::vector<double> marks{p.onset, p.onset + p.duration};
+  for (const auto& r : p.series) marks.push_back(p.onset + r[0]);
+  for (double m : marks)
+    if (m > t0 && m < t1) cuts.push_back(m);
+  std::sort(cuts.begin(), cuts.end());
+  const double g = std::sqrt(0.6);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+    const int pieces = 64;
+    const double h = (cuts[c + 1] - cuts[c]) / pieces;
+    for (int i = 0; i < pieces; ++i) {
+      const double mid = cuts[c] + (i + 0.5) * h, half = 0.5 * h;
+      sum += half * (5.0 / 9 * profile_at(p, mid - g * half) + 8.0 / 9 * profile_at(p, mid) +
+                     5.0 / 9 * profile_at(p, mid + g * half));
+    }
+  }
+  return sum / dt;
+}
+
+}  // namespace
+
+// SimPush::applied_force is the profile's mean over the control period [k dt, (k + 1) dt)
+// (to 1e-9 N of peaks of 240 N), also with a period longer than the series' intervals, and
+// exactly zero over the periods that end at or before its begin() or start at or after its
+// end().
+TEST(SimPush, AppliedForceIsTheProfileMeanOverThePeriod) {
+  int pushed = 0;
+  for (const ImpulseCase& c : impulse_cases()) {
+    EXPECT_NEAR(c.push.impulse(), c.expected.norm(), 1e-12);
+    for (double dt : {0.001, 0.004}) {
+      const auto k0 = std::size_t(std::floor(c.push.onset / dt)) - 2;
+      const auto k1 = std::size_t(std::ceil(c.push.end() / dt)) + 2;
+      for (std::size_t k = k0; k <= k1; ++k) {
+        const double t0 = double(k) * dt, t1 = double(k + 1) * dt;
+        const Eigen::Vector3d f = c.push.applied_force(k, dt);
+        if (t1 <= c.push.begin() || t0 >= c.push.end()) {
+          EXPECT_EQ(f, Eigen::Vector3d::Zero()) << "tick " << k << " dt " << dt;
+          continue;
+        }
+        const Eigen::Vector3d q = quadrature_mean(c.push, t0, t1, dt);
+        for (int a = 0; a < 3; ++a)
+          EXPECT_NEAR(f(a), q(a), 1e-9) << "profile " << int(c.push.profile) << " onset " << c.push.onset
+                                        << " duration " << c.push.duration << " dt " << dt << " tick " << k << " axis "
+                                        << a;
+        pushed += f.norm() > 1;
+      }
+    }
+  }
+  EXPECT_GT(pushed, 500) << "(periods the push acts over, not only its edges)";
+}
+
+// The ticks of a run deliver the push's impulse: the sum over the logged ticks of the push
+// column x dt is the impulse worked out from the profile to 1e-9 N s per component, on the
+// LIPM and on the multibody plant, for every onset, duration and profile of
+// impulse_cases(). Each case is a copy of one undisturbed start at 3 s (as a sweep's cells
+// are), run without the judge to the second period after the push: quick on the multibody
+// plant too.
+TEST(SimPush, TicksDeliverTheImpulseOnEveryPlant) {
+  const robot::Robot robot = default_robot();
+  const plan::Footsteps f = plan::load_footsteps((test::source_dir() / "data/plans/shortwalk.json").string());
+  const std::vector<ImpulseCase> cases = impulse_cases();
+  for (const char* name : {"lipm", "mujoco"}) {
+    sim::PlantChoice choice;
+    choice.name = name;
+    if (choice.name == "mujoco") choice.model = (test::source_dir() / "data/robots/hrp2class.xml").string();
+    const sim::SimConfig cfg;
+    const std::unique_ptr<sim::Plant> plant = sim::make_plant(choice, robot, f, cfg.dt, cfg.sensors);
+    sim::ClosedLoop loop(f, robot, cfg);
+    loop.start(*plant);
+    loop.run_undisturbed_to(*plant, 3000);
+    for (const ImpulseCase& c : cases) {
+      sim::ClosedLoop copy_loop = loop;
+      const std::unique_ptr<sim::Plant> copy = plant->clone();
+      copy_loop.rebind(*copy);
+      sim::RunOptions ro;
+      ro.judge = false;
+      ro.tick_limit = std::size_t(std::ceil(c.push.end() / cfg.dt)) + 2;
+      Eigen::Vector3d J = Eigen::Vector3d::Zero();
+      std::size_t ticks = 0;
+      copy_loop.finish(*copy, c.push, [&](const sim::Tick& t) {
+        J += t.push * cfg.dt;
+        ++ticks;
+      }, ro);
+      ASSERT_EQ(ticks, ro.tick_limit - 3000) << name;
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(J(a), c.expected(a), 1e-9) << name << " profile " << int(c.push.profile) << " onset "
+                                               << c.push.onset << " duration " << c.push.duration << " axis " << a;
+    }
+  }
+}

@@ -694,29 +694,32 @@ TEST(SimProperties, WithoutSteppingNoStepIsModified) {
   EXPECT_GE(checked, 4);
 }
 
+// (an onset between ticks too: the common start of a sweep's cells must stop before the
+// period holding the onset, which carries its share of the push)
 TEST(SimProperties, SweepCellsAreTheSingleSimulations) {
   sim::SweepAxes axes;  // noise-free: the per-cell seed does not matter
   axes.impulse = {9, 27};
-  axes.onset = {0.15};
+  axes.onset = {0.15, 0.1504};
   axes.direction_deg = {-60};
   axes.duration = {0.12};
   axes.reference_step = 2;
   axes.strategy = {sim::Strategy::Combined};
   axes.profile = sim::Profile::HalfSine;
   const auto cells = sim::run_sweep(short_walk(), test_robot(), axes, sim::SimConfig{}, 1);
-  ASSERT_EQ(cells.size(), 2u);
+  ASSERT_EQ(cells.size(), 4u);
   double t_ref = -1;
   const plan::Plan reference = plan::plan_analytic(short_walk());
   for (const auto& s : reference.segments())
     if (s.spec.phase == plan::Phase::SS && s.spec.step == 2) t_ref = s.t_start;
   for (const auto& c : cells) {
-    const auto push = sim::SimPush::with_impulse(c.impulse, t_ref + 0.15, 0.12, -60 * kPi / 180, sim::Profile::HalfSine);
+    const auto push =
+        sim::SimPush::with_impulse(c.impulse, t_ref + c.onset, 0.12, -60 * kPi / 180, sim::Profile::HalfSine);
     const auto res = sim::simulate(short_walk(), test_robot(), push, sim::SimConfig{});
-    EXPECT_EQ(c.recovered, res.recovered) << c.impulse;
-    EXPECT_EQ(c.fall_time, res.fall_time) << c.impulse;
-    EXPECT_EQ(c.peak_zmp_deviation, res.peak_zmp_deviation) << c.impulse;
-    EXPECT_EQ(c.modified_steps, int(res.modified_steps.size())) << c.impulse;
-    EXPECT_EQ(c.replans, res.replans) << c.impulse;
+    EXPECT_EQ(c.recovered, res.recovered) << c.impulse << " at " << c.onset;
+    EXPECT_EQ(c.fall_time, res.fall_time) << c.impulse << " at " << c.onset;
+    EXPECT_EQ(c.peak_zmp_deviation, res.peak_zmp_deviation) << c.impulse << " at " << c.onset;
+    EXPECT_EQ(c.modified_steps, int(res.modified_steps.size())) << c.impulse << " at " << c.onset;
+    EXPECT_EQ(c.replans, res.replans) << c.impulse << " at " << c.onset;
   }
 }
 

@@ -13,9 +13,10 @@
 //
 // The push's share of xi(t) is Int_{t_b}^{t} e^{w(t-s)} f(s) / (m w) ds = e^{w(t - t_b)} shift
 // once the force is over, with shift = Int e^{-w(s - t_b)} f(s) / (m w) ds: the push acts like
-// an instantaneous jump of the capture point by `shift` at its start t_b. The LIPM plant
-// (sim/lipm_plant.h) holds the force of tick k, f(k dt), over [k dt, (k + 1) dt); the shift
-// is computed for that force, so the envelope speaks of the push the simulation applies.
+// an instantaneous jump of the capture point by `shift` at its start t_b. The closed loop
+// holds over each control period [k dt, (k + 1) dt) the profile's mean over it
+// (SimPush::applied_force); the shift is computed for that force, so the envelope speaks of
+// the push the simulation applies.
 #include <Eigen/Core>
 
 #include "gaitkit/sim/push_profile.h"
@@ -36,9 +37,10 @@ struct PushLoad {
   Eigen::Vector2d shift = Eigen::Vector2d::Zero();
 };
 
-/// The load of `push` as the LIPM plant applies it: f(k dt) held over each control period
-/// dt (horizontal components). t_begin is the first tick with a non-zero force (the tick at
-/// or after the onset for a push of zero impulse, then t_end = t_begin).
+/// The load of `push` as the closed loop applies it: push.applied_force(k, dt) held over
+/// each control period dt (horizontal components). t_begin is the first tick with a
+/// non-zero force, the one whose period holds begin() (the tick at or after the onset
+/// for a push of zero impulse, then t_end = t_begin).
 PushLoad sampled_push_load(const sim::SimPush& push, double dt, double mass, double omega);
 
 }  // namespace gaitkit::capture

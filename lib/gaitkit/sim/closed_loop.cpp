@@ -109,10 +109,12 @@ void ClosedLoop::start(Plant& plant) {
   next_tick_ = 0;
 }
 
-// One control tick at t = k dt; true when it ends the run (a fall, or the last tick).
+// One control tick at t = k dt; true when it ends the run (a fall, or the last tick). The
+// push's force is held over the period [t, t + dt): its mean over the period, so that the
+// ticks deliver the push's impulse.
 bool ClosedLoop::tick(Plant& plant, std::size_t k, const std::optional<SimPush>& push, const TickSink& sink) {
   const double t = double(k) * cfg_.dt;
-  const Eigen::Vector3d F = push ? push->force(t) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d F = push ? push->applied_force(k, cfg_.dt) : Eigen::Vector3d::Zero();
   measure(plant, t, F);
   estimate();
   select();
@@ -136,13 +138,13 @@ void ClosedLoop::run_undisturbed_to(Plant& plant, std::size_t tick_end) {
 
 SimResult ClosedLoop::finish(Plant& plant, const std::optional<SimPush>& push, const TickSink& sink,
                              const RunOptions& options) {
-  // early stop: checked every kCheckTicks ticks once the push is over (force zero from the
-  // tick after next: its profile ended a whole period before)
+  // early stop: checked every kCheckTicks ticks once the push is over (the applied force is
+  // exactly zero over every period starting at or after its end)
   constexpr std::size_t kCheckTicks = 10;
   // (the prediction behind the early stop is exact on the LIPM plant only: elsewhere every
   // run goes to its end)
   const bool early = options.early_stop && early_stop_applies_ && plant.is_exact_lipm();
-  const double push_over = push ? push->end() + cfg_.dt : 0.0;
+  const double push_over = push ? push->end() : 0.0;
   std::size_t next_check = 0;
   bool decided_recovered = false;
   const std::size_t last = options.tick_limit ? std::min(options.tick_limit, n_ticks_) : n_ticks_;

@@ -66,7 +66,7 @@ std::vector<LogColumn> make_columns() {
   wrench<&Tick::left, &Wrench::force>(c, "lf_f{}_n", "lf_f{}");
   wrench<&Tick::left, &Wrench::torque>(c, "lf_t{}_nm", "lf_t{}");
   triple<&Tick::imu>(c, "imu_a{}_mps2", "imu_a{}");
-  triple<&Tick::push>(c, "push_f{}_n", "");
+  triple<&Tick::push>(c, "push_f{}_n", "");  // held over the tick: the profile's mean over it
   triple<&Tick::fext_raw>(c, "fext_raw_{}_n", "");
   triple<&Tick::fext>(c, "fext_{}_n", "fext_{}");
   pair<&Tick::p_dis>(c, "pdis_{}_m", "pdis_{}");

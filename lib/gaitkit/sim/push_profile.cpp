@@ -13,22 +13,61 @@ namespace gaitkit::sim {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kAll = std::numeric_limits<double>::infinity();  // series_integral: the whole series
+
+Eigen::Vector3d sample_force(const std::array<double, 4>& row) { return {row[1], row[2], row[3]}; }
+
+// The integral of a series' linear interpolation from its first sample to tau (s from the
+// onset): the whole intervals below tau by the trapezoid, the one holding tau up to the
+// value interpolated there; nothing before the first sample, the total from the last on
+// (tau = infinity: the total, the trapezoid rule over the series).
+Eigen::Vector3d series_integral(const std::vector<std::array<double, 4>>& s, double tau) {
+  Eigen::Vector3d J = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i + 1 < s.size() && s[i][0] < tau; ++i) {
+    const Eigen::Vector3d a = sample_force(s[i]), b = sample_force(s[i + 1]);
+    const double h = s[i + 1][0] - s[i][0];
+    if (tau >= s[i + 1][0]) {
+      J += 0.5 * h * (a + b);
+    } else {
+      const double u = tau - s[i][0];
+      J += u * (a + 0.5 * (u / h) * (b - a));  // u (a + value at tau) / 2
+    }
+  }
+  return J;
 }
 
-Eigen::Vector3d SimPush::force(double t) const {
-  const double tau = t - onset;
-  if (profile == Profile::Series) {
-    if (series.empty() || tau < series.front()[0] || tau > series.back()[0]) return Eigen::Vector3d::Zero();
-    std::size_t i = 0;
-    while (i + 1 < series.size() && series[i + 1][0] <= tau) ++i;
-    if (i + 1 == series.size()) return {series[i][1], series[i][2], series[i][3]};
-    const double f = (tau - series[i][0]) / (series[i + 1][0] - series[i][0]);
-    Eigen::Vector3d a(series[i][1], series[i][2], series[i][3]), b(series[i + 1][1], series[i + 1][2], series[i + 1][3]);
-    return a + f * (b - a);
-  }
-  if (tau < 0 || tau >= duration) return Eigen::Vector3d::Zero();
-  const double shape = profile == Profile::Rectangle ? 1.0 : std::sin(kPi * tau / duration);
-  return magnitude * shape * Eigen::Vector3d(std::cos(direction), std::sin(direction), 0.0);
+// The integral of the push's force from begin() to the absolute time t. At and after end()
+// it is the total, evaluated on the profile's own times rather than at t - onset (which
+// rounds either way of them), so that it is the same constant for every later t: the
+// periods after the push get exactly zero, and the periods up to it the whole impulse.
+Eigen::Vector3d integral_to(const SimPush& p, double t) {
+  if (!(t > p.begin())) return Eigen::Vector3d::Zero();
+  const bool over = t >= p.end();
+  if (p.profile == Profile::Series) return series_integral(p.series, over ? kAll : t - p.onset);
+  if (!(p.duration > 0)) return Eigen::Vector3d::Zero();
+  const double tau = over ? p.duration : t - p.onset;
+  // half-sine: Int_0^tau sin(pi s / D) ds = D / pi (1 - cos(pi tau / D)) = 2 D / pi
+  // sin^2(pi tau / (2 D)), the latter so that the first periods do not lose their digits
+  // to 1 - cos of a small angle
+  const double half = std::sin(0.5 * kPi * tau / p.duration);
+  const double area = p.profile == Profile::Rectangle ? tau : 2.0 * p.duration / kPi * half * half;
+  return p.magnitude * area * Eigen::Vector3d(std::cos(p.direction), std::sin(p.direction), 0.0);
+}
+}  // namespace
+
+Eigen::Vector3d SimPush::applied_force(std::size_t tick, double dt) const {
+  // the period's ends are the times of this tick and the next as the closed loop computes
+  // them (k dt, not k dt + dt, which rounds either way of (k + 1) dt): consecutive periods
+  // tile the time axis exactly, so no sliver of the push is counted twice or lost, and a
+  // push beginning on a tick puts nothing into the period before
+  const double t0 = double(tick) * dt, t1 = double(tick + 1) * dt;
+  // (outside the push the difference below is zero as well: this spares a series' scan)
+  if (!(t1 > begin() && t0 < end())) return Eigen::Vector3d::Zero();
+  return (integral_to(*this, t1) - integral_to(*this, t0)) / dt;
+}
+
+double SimPush::begin() const {
+  return profile == Profile::Series && !series.empty() ? onset + series.front()[0] : onset;
 }
 
 double SimPush::end() const {
@@ -39,12 +78,7 @@ double SimPush::end() const {
 double SimPush::impulse() const {
   if (profile == Profile::Rectangle) return magnitude * duration;
   if (profile == Profile::HalfSine) return magnitude * duration * 2.0 / kPi;
-  Eigen::Vector3d J = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i + 1 < series.size(); ++i) {
-    const double h = series[i + 1][0] - series[i][0];
-    for (int k = 0; k < 3; ++k) J(k) += 0.5 * h * (series[i][k + 1] + series[i + 1][k + 1]);
-  }
-  return J.norm();
+  return series_integral(series, kAll).norm();
 }
 
 SimPush SimPush::with_impulse(double impulse, double onset, double duration, double direction_rad, Profile p) {

@@ -2,8 +2,11 @@
 // The simulation form of gaitkit.push/1: onset (absolute, or a step's single-support
 // phase + fraction of it), duration, profile (rectangle, half-sine, or a CSV time series),
 // peak magnitude, direction in the horizontal plane and application height.
-// Impulse = integral of the force over time.
+// Impulse = integral of the force over time. A series is linearly interpolated between its
+// samples and zero outside them.
 #include <Eigen/Core>
+#include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -24,9 +27,17 @@ struct SimPush {
   std::vector<std::array<double, 4>> series;  ///< [t from onset, fx, fy, fz] for Profile::Series
   std::string profile_csv;                    ///< Profile::Series: the file it was read from
 
-  Eigen::Vector3d force(double t) const;  ///< applied force at absolute time t
-  double impulse() const;                  ///< N s, |integral of the force|
-  double end() const;                      ///< s: the force is zero after this time
+  /// The force held over the control period of tick k, [k dt, (k + 1) dt) (what the closed
+  /// loop applies and the capture envelope assumes): the profile's exact mean over the
+  /// period, its integral over the part of the period within [begin(), end()) divided by dt.
+  /// Held period after period it delivers the push's impulse to rounding whatever the onset,
+  /// the duration and dt (the profile sampled at each tick would deliver a period more or
+  /// less at the push's edges); zero over a period that ends at or before begin() or
+  /// starts at or after end().
+  Eigen::Vector3d applied_force(std::size_t tick, double dt) const;
+  double impulse() const;  ///< N s, |integral of the force|
+  double begin() const;    ///< s: the force is zero before this time (a series' first sample)
+  double end() const;      ///< s: the force is zero from this time on
   /// A push with this profile delivering `impulse` (N s): magnitude set accordingly.
   static SimPush with_impulse(double impulse, double onset, double duration, double direction_rad, Profile p);
 };

@@ -145,11 +145,14 @@ namespace {
 
 bool noise_free(const SensorSetup& s) { return s.force.std == 0 && s.torque.std == 0 && s.imu.std == 0; }
 
-// The first tick whose time is not before t (every earlier tick has no push).
+// The first tick whose control period [k dt, (k + 1) dt) ends after t, its ends computed as
+// SimPush::applied_force computes them: for a push beginning at t every earlier period has
+// no force, the one holding t has its share.
 std::size_t first_tick_at(double t, double dt) {
-  std::size_t k = t > 0 ? std::size_t(std::ceil(t / dt)) : 0;
-  while (k > 0 && double(k - 1) * dt >= t) --k;
-  while (double(k) * dt < t) ++k;
+  const auto ends_after = [&](std::size_t k) { return double(k + 1) * dt > t; };
+  std::size_t k = t > 0 ? std::size_t(std::floor(t / dt)) : 0;
+  while (k > 0 && ends_after(k - 1)) --k;
+  while (!ends_after(k)) ++k;
   return k;
 }
 
