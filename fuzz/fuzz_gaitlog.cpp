@@ -50,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::expected_errors_only([&] {
     const log::LogPushes p = log::analyse_pushes(lg, {});
     (void)log::pushes_to_json({p}, {}).dump();
-    for (const auto& push : p.pushes) (void)log::push_document(p, push).dump();
+    for (const auto& push : p.pushes) (void)log::push_document(push).dump();
   });
   std::optional<io::Document> side;
   if (!side_text.empty() &&

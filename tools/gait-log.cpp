@@ -82,7 +82,7 @@ struct PushesCommand {
         const std::string path = (std::filesystem::path(as_push) / (stem + "-push" + std::to_string(i) + ".json")).string();
         if (!names.insert(path).second)
           throw InputError("--as-push: two logs named " + stem + " would both write " + path);
-        docs.push_back({path, log::push_document(l, l.pushes[i])});
+        docs.push_back({path, log::push_document(l.pushes[i])});
       }
     }
     return docs;

@@ -150,10 +150,10 @@ void write_pushes_csv(io::CsvWriter& csv, const LogPushes& log) {
   }
 }
 
-io::Json push_document(const LogPushes& log, const LogPush& lp) {
+io::Json push_document(const LogPush& lp) {
   const DetectedPush& p = lp.force;
   sim::SimPush s;
-  s.onset = std::max(0.0, p.onset - 0.5 * log.dt);
+  s.onset = std::max(0.0, p.onset);
   s.duration = p.end - p.onset;
   s.profile = sim::Profile::Rectangle;
   s.magnitude = p.impulse_norm / s.duration;

@@ -53,8 +53,9 @@ void write_pushes_csv(io::CsvWriter& csv, const LogPushes& log);
 
 /// The push as a gaitkit.push/1 simulation document: a rectangle of the detected duration
 /// delivering the detected impulse in the detected direction, at the height reported.
-/// Its onset lies half a sample period before the first pushed sample, so that a
-/// simulation on the log's control period applies it on the same ticks.
-io::Json push_document(const LogPushes& log, const LogPush& p);
+/// It starts at the first pushed sample and ends with the period of the last one, so that a
+/// simulation on the log's control period applies it on the same ticks (each of which
+/// holds the push's mean over its period, SimPush::applied_force).
+io::Json push_document(const LogPush& p);
 
 }  // namespace gaitkit::log
