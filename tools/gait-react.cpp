@@ -17,6 +17,7 @@
 #include "gaitkit/robot/robot_json.h"
 #include "gaitkit/sim/contact.h"
 #include "gaitkit/sim/feasibility.h"
+#include "gaitkit/sim/reach.h"
 #include "gaitkit/sim/timed_step.h"
 
 namespace {

@@ -11,12 +11,14 @@ using Shift = std::array<Eigen::Vector2d, 2>;
 Shift scaled(const Shift& s, double k) { return {s[0] * k, s[1] * k}; }
 
 // f() or, when the problem it solves has no solution (NumericalError: singular, infeasible
-// bounds; InputError: no window can be cut at t), nothing. The one place where the
+// bounds or step limits; InputError: no window can be cut at t), nothing. The one place where the
 // reactive step's failures become an empty result.
 template <class F>
 auto attempt(F&& f) -> std::optional<decltype(f())> {
   try {
     return f();
+  } catch (const react::WeightsError&) {
+    throw;  // the caller's weights do not fit the window: a usage error, not a missing solution
   } catch (const NumericalError&) {
     return std::nullopt;
   } catch (const InputError&) {
