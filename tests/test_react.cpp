@@ -15,6 +15,7 @@
 #include "gaitkit/react/push_reaction.h"
 #include "gaitkit/react/qp.h"
 #include "support/plans.h"
+#include "support/test_support.h"
 
 using namespace gaitkit;
 
@@ -545,10 +546,9 @@ struct Reaction {
   plan::Plan plan;
   react::PushReaction r;
 };
-Reaction react_at(double vx, double vy, std::optional<react::StepLimits> limits, double yaw = 0, int window = 3) {
-  io::Json j = test::walk_json(10, "rest");
-  for (std::size_t k = 2; k < j["steps"].size(); ++k) j["steps"][k]["yaw"] = yaw;
-  Reaction out{test::footsteps(j), {}, {}};
+Reaction react_at(const plan::Footsteps& walk, double vx, double vy, std::optional<react::StepLimits> limits,
+                  int window = 3) {
+  Reaction out{walk, {}, {}};
   out.plan = plan::plan_analytic(out.walk);
   double t = 0;
   for (const auto& seg : out.plan.segments())
@@ -558,6 +558,9 @@ Reaction react_at(double vx, double vy, std::optional<react::StepLimits> limits,
   opt.placement.limits = limits;
   out.r = react::reactive_walk(out.walk, out.plan, t, {Eigen::Vector2d(0, vx), Eigen::Vector2d(0, vy)}, opt);
   return out;
+}
+Reaction react_at(double vx, double vy, std::optional<react::StepLimits> limits, int window = 3) {
+  return react_at(test::footsteps(test::walk_json(10, "rest")), vx, vy, limits, window);
 }
 
 double worst_walk_row(const plan::Footsteps& w, const react::StepLimits& l) {
@@ -581,13 +584,14 @@ TEST(StepLimits, InactiveLimitsLeaveTheSolutionBitForBit) {
     EXPECT_EQ(limited.r.walk.steps[k].position, free_r.r.walk.steps[k].position) << "step " << k;
 }
 
-TEST(StepLimits, CrossingStepIsHeldOnItsSideWithKkt) {
-  for (double yaw : {0.0}) {
-    SCOPED_TRACE("yaw " + std::to_string(yaw));
-    const react::StepLimits limits = default_limits();
-    const Reaction free_r = react_at(0.02, -0.01, std::nullopt, yaw, 5);
+// The free reaction breaks a step limit; the limited one meets every row, holds on at least
+// one with a multiplier of the right sign, keeps the terminal condition, satisfies the KKT
+// conditions of the two-axis problem (which certify the optimum of this convex QP; GeneralQp
+// brute-forces the solver itself) and costs more than the free one.
+void expect_crossing_held(const Reaction& free_r, const Reaction& lr, const react::StepLimits& limits) {
+  {
     ASSERT_GT(worst_walk_row(free_r.r.walk, limits), 0.002) << "the free reaction must break a limit";
-    const Reaction lr = react_at(0.02, -0.01, limits, yaw, 5);
+    ASSERT_TRUE(lr.r.placement);
     const react::Placement& pl = *lr.r.placement;
     EXPECT_TRUE(pl.constraints.coupled);
     EXPECT_LE(worst_walk_row(lr.r.walk, limits), 1e-9);
@@ -651,6 +655,31 @@ TEST(StepLimits, CrossingStepIsHeldOnItsSideWithKkt) {
     xf << fp.axis[0]->solution.x, fp.axis[1]->solution.x;
     EXPECT_GT(qp_cost(J, s.x), qp_cost(J, xf));
   }
+}
+
+TEST(StepLimits, CrossingStepIsHeldOnItsSideWithKkt) {
+  // straight walk: the left swing foot pushed across the right stance foot (y only)
+  const react::StepLimits limits = default_limits();
+  expect_crossing_held(react_at(0.02, -0.01, std::nullopt, 5), react_at(0.02, -0.01, limits, 5), limits);
+}
+
+TEST(StepLimits, YawedFeetCoupleTheAxes) {
+  // turning.json: the stance foot (step 3) yawed 0.39 rad, a shift towards its right: the
+  // width row mixes x and y, so both axes move to keep it
+  const plan::Footsteps turning = plan::load_footsteps((test::source_dir() / "data/plans/turning.json").string());
+  const double yaw = turning.steps[3].yaw, v = 0.012;
+  const react::StepLimits limits = default_limits();
+  const Reaction free_r = react_at(turning, v * std::sin(yaw), -v * std::cos(yaw), std::nullopt, 5);
+  const Reaction lr = react_at(turning, v * std::sin(yaw), -v * std::cos(yaw), limits, 5);
+  expect_crossing_held(free_r, lr, limits);
+  // the active width row has both components: its multiplier moves x and y together
+  bool mixed = false;
+  for (std::size_t r = 0; r < lr.r.placement->constraints.rows.size(); ++r) {
+    const auto& row = lr.r.placement->constraints.rows[r];
+    if (lr.r.placement->constraints.active[r] != react::Active::None && std::abs(row.n.x()) > 0.1 && std::abs(row.n.y()) > 0.1)
+      mixed = true;
+  }
+  EXPECT_TRUE(mixed);
 }
 
 TEST(StepLimits, NoPlacementWithinTheLimitsIsANumericalError) {
