@@ -295,3 +295,32 @@ TEST(FeasibilityCli, ReactiveStepsThatCrossTheFeetAreReported) {
   EXPECT_NE(ls["outcome"], "infeasible");
   EXPECT_EQ(ls["recovered"].get<bool>(), ls["outcome"] == "recovered");
 }
+
+// Issue 25's example, as a new user ran it: a 20 N s push to the right early in the left
+// foot's swing. With the step limits no foot lands across another, and the summary's outcome
+// and feasibility block agree; with the paper's QP the left foot crosses and the run is
+// infeasible, never recovered.
+TEST(FeasibilityCli, IssueExampleHasNoCrossingStep) {
+  test::TempDir tmp;
+  test::write_file(tmp / "r20.json", R"({"schema":"gaitkit.push/1","onset":{"time":2.9},"duration":0.1,)"
+                                     R"("profile":"rectangle","magnitude":200,"direction_deg":270,"height":0.81})");
+  const std::string cmd = tool("gait-sim") + " run " + data("plans/straight.json") + " --robot " + data("robots/robot.json") +
+                          " --push " + (tmp / "r20.json").string() + " --summary -";
+  for (const bool paper : {false, true}) {
+    const auto r = test::run(cmd + (paper ? " --no-step-limits" : ""));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const io::Json s = io::Json::parse(r.out);
+    expect_valid_block(s["feasibility"]);
+    const bool feasible = s["feasibility"]["feasible"].get<bool>();
+    EXPECT_EQ(s["outcome"] == "infeasible", !feasible) << s.dump(1);
+    EXPECT_EQ(s["recovered"].get<bool>(), s["outcome"] == "recovered");
+    if (!paper) {
+      EXPECT_TRUE(feasible) << s["feasibility"].dump(1);
+      EXPECT_EQ(r.err.find("cross"), std::string::npos) << r.err;
+      EXPECT_GT(s["replans_limited"].get<int>() + s["replans_refused"].get<int>(), 0) << "the limits cut the step short";
+    } else {
+      EXPECT_FALSE(feasible);
+      EXPECT_EQ(s["feasibility"]["violations"][0]["kind"], "crossing");
+    }
+  }
+}

@@ -696,3 +696,53 @@ TEST(StepLimits, NoPlacementWithinTheLimitsIsANumericalError) {
     EXPECT_NE(std::string(e.what()).find("infeasible step constraints"), std::string::npos) << e.what();
   }
 }
+
+TEST(StepLimits, WindowOfThreeMatchesBruteForceOverPlacements) {
+  // Three free steps and two terminal rows per axis: one free direction per axis. Over a grid
+  // of both, the placements whose walk meets every step-limit row cost no less than the QP's.
+  const react::StepLimits limits = default_limits();
+  const Reaction free_r = react_at(0.02, -0.01, std::nullopt), lr = react_at(0.02, -0.01, limits);
+  ASSERT_GT(worst_walk_row(free_r.r.walk, limits), 0.002) << "the free reaction must break a limit";
+  ASSERT_TRUE(lr.r.placement && lr.r.placement->constraints.coupled);
+  const react::Placement& pl = *lr.r.placement;
+  const int n = int(pl.free_steps.size());
+  ASSERT_EQ(n, 3);
+  std::array<Eigen::VectorXd, 2> x0, z;
+  for (int a = 0; a < 2; ++a) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(pl.axis[a]->problem.M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    z[a] = svd.matrixV().col(n - 1);
+    x0[a] = svd.solve(pl.axis[a]->problem.N);
+  }
+  auto cost = [&](const std::array<Eigen::VectorXd, 2>& x) {
+    double c = 0;
+    for (int a = 0; a < 2; ++a)
+      c += 0.5 * (x[a] - pl.axis[a]->problem.x_ref).dot(pl.axis[a]->problem.q.cwiseProduct(x[a] - pl.axis[a]->problem.x_ref));
+    return c;
+  };
+  // the walk's steps of a window placement x: window step i ends at walk + (x - base), the
+  // steps after the window move with the last one (react::reactive_walk)
+  auto worst = [&](const std::array<Eigen::VectorXd, 2>& x) {
+    plan::Footsteps w = lr.walk;
+    Eigen::Vector2d last = Eigen::Vector2d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const int k = pl.free_steps[std::size_t(i)];
+      const int ws = lr.r.window_steps[std::size_t(k)];
+      for (int a = 0; a < 2; ++a) last(a) = x[a](i) - lr.r.window.steps[std::size_t(k)].position(a);
+      w.steps[std::size_t(ws)].position.head<2>() += last;
+    }
+    for (std::size_t s = std::size_t(lr.r.window_steps.back()) + 1; s < w.steps.size(); ++s) w.steps[s].position.head<2>() += last;
+    return worst_walk_row(w, limits);
+  };
+  const std::array<Eigen::VectorXd, 2> qp{pl.axis[0]->solution.x, pl.axis[1]->solution.x};
+  EXPECT_LE(worst(qp), 1e-9);
+  const double t0x = z[0].dot(qp[0] - x0[0]), t0y = z[1].dot(qp[1] - x0[1]);
+  double best = INFINITY;
+  for (int i = 0; i <= 400; ++i)
+    for (int j = 0; j <= 400; ++j) {
+      const std::array<Eigen::VectorXd, 2> x{x0[0] + z[0] * (t0x - 0.2 + 0.4 * i / 400), x0[1] + z[1] * (t0y - 0.2 + 0.4 * j / 400)};
+      if (worst(x) <= 0) best = std::min(best, cost(x));
+    }
+  ASSERT_TRUE(std::isfinite(best));
+  EXPECT_LE(cost(qp), best + 1e-12);
+  EXPECT_LE(best - cost(qp), 1e-3 * (1 + best)) << "(grid resolution)";
+}
