@@ -152,6 +152,8 @@ struct Rules {
   bool full = std::getenv("GAITKIT_FULL_EXAMPLES") != nullptr;
   const std::vector<std::pair<std::string, std::string>> smaller = {
       {"--impulse 0:60:50 --onset 0:0.8:50", "--impulse 0:60:3 --onset 0:0.8:3"},
+      {"--impulse 0:60:20 --onset 0:0.8:20", "--impulse 0:60:3 --onset 0:0.8:3"},
+      {"--impulse 3:57:10 --onset 0.05:0.75:8", "--impulse 3:57:2 --onset 0.05:0.75:2"},
       {"scripts/estimator-study -o", "scripts/estimator-study --quick -o"},
       {"scripts/multibody-study -o", "scripts/multibody-study --quick -o"}};
   const std::vector<std::string> builders = {"scripts/test", "scripts/bench", "scripts/demo"};
