@@ -53,6 +53,32 @@ static void BM_Replan3Steps(benchmark::State& state) {
 }
 BENCHMARK(BM_Replan3Steps);
 
+// The same re-plan with the robot's step limits active (react/step_limits.h): the COG moving
+// fast to the right over a right stance foot, so the left foot's free solution lands across
+// it and the two-axis QP (dual active set) runs on every call; workspace reused.
+static void BM_Replan3StepsLimited(benchmark::State& state) {
+  io::Json j = walk_json(4, "single");
+  for (auto& s : j["steps"]) s["side"] = s["side"] == "left" ? "right" : "left", s["position"][1] = -s["position"][1].get<double>();
+  j["start"]["com"] = {{"x", {0.0, 0.3}}, {"y", {-0.02, -0.45}}};
+  plan::Footsteps f = footsteps(j);
+  react::PlacementOptions opt;
+  robot::Robot rob;
+  for (robot::Side s : robot::kSides) rob.foot(s).bounds_x = {-0.12, 0.12}, rob.foot(s).bounds_y = {-0.07, 0.07};
+  opt.limits = react::step_limits(rob);
+  react::Replanner replanner;
+  react::Placement p;
+  int k = 0, coupled = 0;
+  for (auto _ : state) {
+    f.timing.first = 0.6 - 1e-3 * (k++ % 400);
+    replanner.place(f, opt, p);
+    coupled += p.constraints.coupled;
+    benchmark::DoNotOptimize(p.axis[0]->solution.x.data());
+    benchmark::DoNotOptimize(p.axis[1]->solution.x.data());
+  }
+  state.counters["coupled_share"] = double(coupled) / double(std::max(k, 1));
+}
+BENCHMARK(BM_Replan3StepsLimited);
+
 // The timing decision of a re-plan of 3 free steps (react/step_timing.h): the window QP at
 // the current timing (its step change's cost), the bounded 1-D search over the remaining
 // single-support time, and the window QP at the chosen timing, x and y, reused workspace.

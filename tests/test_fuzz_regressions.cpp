@@ -16,6 +16,7 @@
 #include "gaitkit/robot/urdf.h"
 #include "gaitkit/sim/mujoco_model.h"
 #include "gaitkit/sim/push_profile.h"
+#include "gaitkit/sim/sweep_part.h"
 
 using namespace gaitkit;
 
@@ -226,4 +227,17 @@ TEST(FuzzRegression, MjcfShapeBeyondBounds) {
   expect_input_error([&] { compile("0.1 0.09 0111111111111111111111111111111111111111111111111111111111111111111111111111.125"); },
                      "fuzz.xml: MuJoCo model: size of geom 'huge': 1.1111111111111112e+74 is beyond gaitkit's bound 1000 (m, rad): not a robot model");
   EXPECT_NE(compile("0.1 0.09 0.125"), nullptr);
+}
+
+// fuzz_sweeppart (out of memory, malloc(2147483648) in shard_cells): a part that claims
+// 42,949,672,967 cells, state=complete, with one row. Naming the missing cells listed every
+// cell of the shard first; now they are counted and the first few named without the list.
+TEST(FuzzRegression, SweepPartClaimingBillionsOfCells) {
+  const std::string text =
+      "# gaitkit.sweeppart/1 fingerprint=889bb8cd09820917 cells=42949672967 shard=0/2 state=complete\n"
+      "cell,impulse_ns,onset_s,direction_deg,duration_s,lpf_cutoff_radps,pole1_re,pole2_re,pole3_re,strategy,recovered,"
+      "fall_time_s,peak_zmp_deviation_m,modified_steps,replans,feasible,outcome,capturable_steps\n"
+      "0,0,0,0,0.1,20,-0.5,-3.5017852589786256,-20,combined,0,3.855,0.13000000000000012,5,2,1,fell,\n";
+  expect_input_error([&] { sim::parse_sweep_part(text, "part.csv"); },
+                     "part.csv: state=complete, but 21474836483 cells of shard 0/2 are missing (2, 4, 6, 8, 10, ...)");
 }

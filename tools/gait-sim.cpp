@@ -318,7 +318,7 @@ struct SweepCommand {
     sim::SweepPart part{fingerprint, total, shard, true, sim::SweepColumns::of(axes), std::move(cells), map_out};
     if (const int sig = io::InterruptScope::signal()) {
       part.complete = false;
-      const std::size_t n = part.rows.size(), of = sim::shard_cells(total, shard).size();
+      const std::size_t n = part.rows.size(), of = sim::shard_size(total, shard);
       if (map_out == "-") {
         std::fprintf(stderr, "gait-sim sweep: interrupted by %s: %zu of %zu cells done and lost (-o - keeps no resume state)\n",
                      io::signal_name(sig).c_str(), n, of);

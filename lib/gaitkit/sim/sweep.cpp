@@ -97,6 +97,10 @@ Shard parse_shard(const std::string& text) {
 
 std::string to_string(const Shard& s) { return std::to_string(s.index) + "/" + std::to_string(s.count); }
 
+std::size_t shard_size(std::size_t total, const Shard& shard) {
+  return shard.index < total ? (total - shard.index + shard.count - 1) / shard.count : 0;
+}
+
 std::vector<std::size_t> shard_cells(std::size_t total, const Shard& shard) {
   std::vector<std::size_t> out;
   for (std::size_t i = shard.index; i < total; i += shard.count) out.push_back(i);

@@ -85,6 +85,8 @@ Shard parse_shard(const std::string& text);
 std::string to_string(const Shard& s);
 /// The cells of the shard of a sweep of `total` cells, in increasing order.
 std::vector<std::size_t> shard_cells(std::size_t total, const Shard& shard);
+/// The number of cells of shard_cells(total, shard), without listing them.
+std::size_t shard_size(std::size_t total, const Shard& shard);
 
 struct SweepOptions {
   unsigned threads = 1;

@@ -234,17 +234,18 @@ SweepPart parse_sweep_part(std::string_view text, const std::string& source) {
     part.rows.push_back(c);
   }
   if (part.complete) {
-    const std::size_t expected = part.shard.index < part.cells
-                                     ? (part.cells - part.shard.index + part.shard.count - 1) / part.shard.count
-                                     : 0;
+    const std::size_t expected = shard_size(part.cells, part.shard);
     if (part.rows.size() != expected) {
+      // the rows are distinct cells of the shard in increasing order: expected - rows are
+      // missing; the first few named, walking the shard's cells without listing them all (a
+      // part may claim 2^32 cells: fuzz_sweeppart)
       std::vector<std::size_t> missing;
       std::size_t r = 0;
-      for (std::size_t i : shard_cells(part.cells, part.shard)) {
+      for (std::size_t i = part.shard.index; i < part.cells && missing.size() <= 5; i += part.shard.count) {
         while (r < part.rows.size() && part.rows[r].index < i) ++r;
         if (r == part.rows.size() || part.rows[r].index != i) missing.push_back(i);
       }
-      throw InputError(source + ": state=complete, but " + std::to_string(missing.size()) + " cells of shard " +
+      throw InputError(source + ": state=complete, but " + std::to_string(expected - part.rows.size()) + " cells of shard " +
                        to_string(part.shard) + " are missing (" + first_cells(missing) + ")");
     }
   }
@@ -270,7 +271,7 @@ std::vector<SweepCell> merge_sweep_parts(const std::vector<SweepPart>& parts) {
                        std::to_string(first.shard.count));
     if (!p.complete)
       throw InputError(p.source + ": shard " + to_string(p.shard) + " is partial (an interrupted run's resume state, " +
-                       std::to_string(p.rows.size()) + " of " + std::to_string(shard_cells(p.cells, p.shard).size()) +
+                       std::to_string(p.rows.size()) + " of " + std::to_string(shard_size(p.cells, p.shard)) +
                        " cells): finish it first");
     const auto [it, fresh] = by_shard.emplace(p.shard.index, &p);
     if (!fresh)
