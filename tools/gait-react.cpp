@@ -127,10 +127,9 @@ int main(int argc, char** argv) {
     const plan::Footsteps& steps = source.walk;
     std::optional<robot::Robot> rob;
     if (!robot_file.empty()) rob = robot::load_robot(robot_file);
-    if (rob && max_step) rob->max_step = *max_step;  // the reach checked and kept
     if (!no_step_limits) {
       robot::Robot limits_of = rob ? *rob : sim::default_sole_robot();
-      if (max_step) limits_of.max_step = *max_step;
+      if (max_step) limits_of.max_step = *max_step;  // the reach checked (fopt) is also kept
       popt.limits = react::step_limits(limits_of);
     }
     const sim::FeasibilityOptions fopt = sim::feasibility_options(rob ? &*rob : nullptr, robot_file, max_step);

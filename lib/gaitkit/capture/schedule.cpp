@@ -15,7 +15,6 @@ CaptureSchedule capture_schedule(const plan::Footsteps& walk, const plan::Plan& 
     throw InputError("capturability: t = " + std::to_string(t0) + " s is outside the walk");
   CaptureSchedule s;
   s.t0 = t0;
-  s.max_step = limits.max_step;
   const std::size_t first = plan.segment_at(t0);
   s.omega = segs[first].spec.omega;
   for (std::size_t i = first; i < segs.size(); ++i)

@@ -79,7 +79,6 @@ struct CaptureSchedule {
   std::vector<int> landings;                      ///< steps landing after t0, in order
   std::optional<Interval> single_support;         ///< CaptureLimits::single_support
   std::vector<ScheduleFoot> feet;                 ///< by walk step
-  std::optional<double> max_step;                 ///< CaptureLimits::max_step (also in ScheduleFoot::step)
 };
 
 /// The schedule of a rest walk (its analytic plan `plan`) on `robot` from t0 (inside the

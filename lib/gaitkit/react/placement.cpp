@@ -180,14 +180,7 @@ void Replanner::place(const plan::Footsteps& f, const PlacementOptions& opt, Pla
     else
       solve_equality_qp(ap.problem, ap.solution);
   }
-  if (opt.limits) {
-    constrain(f, opt, out);
-  } else {
-    out.constraints.rows.clear();
-    out.constraints.active.clear();
-    out.constraints.multiplier.clear();
-    out.constraints.coupled = false;
-  }
+  constrain(f, opt, out);
   for (int a = 0; a < 2; ++a) {
     if (!out.axis[std::size_t(a)]) continue;
     AxisPlacement& ap = *out.axis[std::size_t(a)];
@@ -224,7 +217,10 @@ constexpr double kRowTolerance = 1e-9;  ///< m: a per-axis solution this close t
 void Replanner::constrain(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out) {
   StepConstraints& sc = out.constraints;
   sc.rows.clear();
+  sc.active.clear();
+  sc.multiplier.clear();
   sc.coupled = false;
+  if (!opt.limits) return;
   const int n = int(out.free_steps.size());
   // a free step the QP may still move (not pinned by lo == hi on every axis it re-plans)
   auto movable = [&](int k) {

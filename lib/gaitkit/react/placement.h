@@ -102,7 +102,8 @@ class Replanner {
   QpProblem joint_;  ///< both axes, with the step-limit rows
   QpWorkspace qp_workspace_;
   QpSolution joint_solution_;
-  std::vector<Eigen::Vector2d> constants_;  ///< per row of joint_.G: lo, hi shifts
+  /// out.constraints from opt.limits (cleared without them), and the two-axis QP when the
+  /// per-axis solution breaks a row.
   void constrain(const plan::Footsteps& f, const PlacementOptions& opt, Placement& out);
 };
 

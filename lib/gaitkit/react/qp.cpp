@@ -345,6 +345,23 @@ void add_column(QpWorkspace& w, int& m, int kind, int index, const A& a, double 
   ++m;
 }
 
+// The columns of lo <= a.x <= hi: one fixed column when lo == hi, else one per finite side.
+int two_sided_columns(double lo, double hi) { return lo == hi ? 1 : int(std::isfinite(lo)) + int(std::isfinite(hi)); }
+
+// Those columns, of kinds lower = base, upper = base + 1, fixed = base + 2 (a bound or a row).
+template <class A>
+void add_two_sided(QpWorkspace& w, int& m, int base, int index, const A& a, double lo, double hi,
+                   const Eigen::VectorXd& x_ref) {
+  static_assert(kBoundUpper == kBoundLower + 1 && kBoundFixed == kBoundLower + 2 && kRowUpper == kRowLower + 1 &&
+                kRowFixed == kRowLower + 2);
+  if (lo == hi) {
+    add_column(w, m, base + 2, index, a, 1.0, lo, x_ref);
+    return;
+  }
+  if (std::isfinite(lo)) add_column(w, m, base, index, a, 1.0, lo, x_ref);
+  if (std::isfinite(hi)) add_column(w, m, base + 1, index, a, -1.0, hi, x_ref);
+}
+
 }  // namespace
 
 QpSolution solve_qp(const QpProblem& p) {
@@ -361,9 +378,8 @@ void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
     throw std::invalid_argument("QP: inconsistent inequality rows");
   // a.x >= b in x becomes c.u >= beta in u = Q^{1/2} (x - x_ref): c = Q^{-1/2} a, beta = b - a.x_ref
   int m = me;
-  for (int i = 0; i < n; ++i) m += (lo_of(p, i) == hi_of(p, i)) ? 1 : int(std::isfinite(lo_of(p, i))) + int(std::isfinite(hi_of(p, i)));
-  for (int j = 0; j < mg; ++j)
-    m += (p.g_lo(j) == p.g_hi(j)) ? 1 : int(std::isfinite(p.g_lo(j))) + int(std::isfinite(p.g_hi(j)));
+  for (int i = 0; i < n; ++i) m += two_sided_columns(lo_of(p, i), hi_of(p, i));
+  for (int j = 0; j < mg; ++j) m += two_sided_columns(p.g_lo(j), p.g_hi(j));
   w.dinv = p.q.cwiseSqrt().cwiseInverse();
   w.C.resize(n, m);
   w.beta.resize(m);
@@ -375,25 +391,11 @@ void solve_qp(const QpProblem& p, QpWorkspace& w, QpSolution& s) {
   for (int k = 0; k < me; ++k) add_column(w, col, kEquality, k, p.M.row(k).transpose(), 1.0, p.N(k), p.x_ref);
   w.z.setZero(n);  // e_i
   for (int i = 0; i < n; ++i) {
-    const double lo = lo_of(p, i), hi = hi_of(p, i);
     w.z(i) = 1;
-    if (lo == hi) {
-      add_column(w, col, kBoundFixed, i, w.z, 1.0, lo, p.x_ref);
-    } else {
-      if (std::isfinite(lo)) add_column(w, col, kBoundLower, i, w.z, 1.0, lo, p.x_ref);
-      if (std::isfinite(hi)) add_column(w, col, kBoundUpper, i, w.z, -1.0, hi, p.x_ref);
-    }
+    add_two_sided(w, col, kBoundLower, i, w.z, lo_of(p, i), hi_of(p, i), p.x_ref);
     w.z(i) = 0;
   }
-  for (int j = 0; j < mg; ++j) {
-    const auto g = p.G.row(j).transpose();
-    if (p.g_lo(j) == p.g_hi(j)) {
-      add_column(w, col, kRowFixed, j, g, 1.0, p.g_lo(j), p.x_ref);
-    } else {
-      if (std::isfinite(p.g_lo(j))) add_column(w, col, kRowLower, j, g, 1.0, p.g_lo(j), p.x_ref);
-      if (std::isfinite(p.g_hi(j))) add_column(w, col, kRowUpper, j, g, -1.0, p.g_hi(j), p.x_ref);
-    }
-  }
+  for (int j = 0; j < mg; ++j) add_two_sided(w, col, kRowLower, j, p.G.row(j).transpose(), p.g_lo(j), p.g_hi(j), p.x_ref);
   w.Qb.resize(n, n);
   w.Rb.resize(n, n);
   w.u.setZero(n);

@@ -215,7 +215,6 @@ std::vector<SweepCell> run_sweep_cells(const plan::Footsteps& walk, const robot:
   limits.max_deviation = base.max_deviation;
   limits.lock = base.lock;
   if (base.step_limits) limits.step_limits = react::step_limits(robot);
-  limits.max_step = robot.max_step;  // the reach the reactive steps keep (a box containing their polygon)
   if (axes.capturability) limits.max_steps = *axes.capturability;
   const unsigned threads = std::max(1u, options.threads);
   // one plant built here (a model compiled once), copied at the start of every unit
